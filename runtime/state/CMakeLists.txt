@@ -8,7 +8,7 @@ target_include_directories(tessera_runtime PUBLIC ${PROJECT_SOURCE_DIR}
                                                   ${PROJECT_SOURCE_DIR}/kernels/include
                                                   ${PROJECT_SOURCE_DIR}/compiler/include)
 
-add_executable(tessera_state_tests GraphicsStateTest.cpp Issue4StateTest.cpp)
+add_executable(tessera_state_tests GraphicsStateTest.cpp Issue4StateTest.cpp SearchPathTest.cpp)
 target_link_libraries(tessera_state_tests PRIVATE tessera_runtime GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(tessera_state_tests DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,7 @@
 #include "runtime/state/SearchPath.h"
 
+#include <sys/stat.h>
+
 #include "runtime/state/GraphicsState.h"
 
 namespace tessera::state {
@@ -15,6 +17,16 @@ std::vector<std::string> split(const std::string& v) {
     s = e + 1;
   }
   return out;
+}
+
+bool isRegularFile(const std::string& p) {
+  struct stat st;
+  return !p.empty() && ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string joinPath(const std::string& dir, const std::string& name) {
+  if (dir.empty()) return name;
+  return dir.back() == '/' ? dir + name : dir + "/" + name;
 }
 
 }  // namespace
@@ -40,6 +52,23 @@ std::vector<std::string> searchDirectories(const std::string& path,
       out.push_back(e);
   }
   return out;
+}
+
+std::string findOnSearchPath(const std::string& name, const std::string& storedPath,
+                             const std::vector<std::string>& defaults, const std::string& ribDir) {
+  if (name.empty()) return {};
+  if (name[0] == '/') return isRegularFile(name) ? name : std::string();
+  for (const std::string& d : searchDirectories(storedPath, defaults)) {
+    std::string p = joinPath(d, name);
+    if (isRegularFile(p)) return p;
+    if (d[0] != '/' && !ribDir.empty()) {
+      p = joinPath(joinPath(ribDir, d), name);
+      if (isRegularFile(p)) return p;
+    }
+  }
+  if (isRegularFile(name)) return name;
+  if (!ribDir.empty() && isRegularFile(joinPath(ribDir, name))) return joinPath(ribDir, name);
+  return {};
 }
 
 std::string Options::searchPath(const std::string& kind) const {

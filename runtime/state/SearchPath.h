@@ -13,4 +13,13 @@ std::string expandSearchPath(const std::string& value, const std::string& previo
 std::vector<std::string> searchDirectories(const std::string& path,
                                            const std::vector<std::string>& defaults);
 
+// The file `name` resolves to, "" when none exists. An absolute name is used as given.
+// A relative one is tried, in order: in each directory of `storedPath` (an
+// Options::searchPath() value; "@" elements are `defaults`), a relative directory first as
+// given (from the current directory) and then under `ribDir`; then `name` from the current
+// directory; then under `ribDir` (the directory of the RIB file that named it; may be "").
+// Only regular files (or links to them) count: a directory of that name is skipped.
+std::string findOnSearchPath(const std::string& name, const std::string& storedPath,
+                             const std::vector<std::string>& defaults, const std::string& ribDir);
+
 }  // namespace tessera::state
