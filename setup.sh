@@ -11,7 +11,7 @@ packages=(
   libgtest-dev googletest
   mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers vulkan-tools
   glslang-dev glslang-tools spirv-tools
-  libglm-dev libopenimageio-dev openimageio-tools libosd-dev zlib1g-dev
+  libglm-dev libopenimageio-dev openimageio-tools libosd-dev zlib1g-dev libtiff-dev
 )
 
 missing=()

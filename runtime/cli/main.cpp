@@ -39,11 +39,11 @@ class LazyRenderer : public tessera::state::WorldRenderer {
   void renderWorld(const tessera::state::World& w) override {
     if (!renderer_) {
       ctx_ = future_.get();
-      // The image writer (OpenImageIO, a few hundred shared libraries) loads on a background
-      // thread while the world is diced and shaded; writing a display waits for it. Not
-      // earlier: dlopen is serialised by the dynamic loader's lock, and loading it beside the
-      // Vulkan driver delayed the device (on the critical path) by the whole load.
-      tessera::output::preloadDisplayModule();
+      // The image writers load on a background thread while the world is diced and shaded;
+      // writing a display waits for them. Not earlier: dlopen is serialised by the dynamic
+      // loader's lock, and loading beside the Vulkan driver delayed the device (on the
+      // critical path) by the whole load.
+      for (const auto& d : w.options.displays) tessera::output::preloadDisplayModule(d.type);
       renderer_ = std::make_unique<tessera::render::Renderer>(*ctx_, options_, sink_);
     }
     renderer_->renderWorld(w);

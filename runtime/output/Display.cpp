@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <future>
+#include <map>
 #include <mutex>
 
 #include "runtime/output/DisplayModule.h"
@@ -63,12 +64,16 @@ int bitsFor(const Quantize& q) {
 
 }  // namespace
 
-std::string displayModulePath() {
+std::string displayModulePath(const std::string& type) {
   if (const char* env = std::getenv("TESSERA_DISPLAY_MODULE"); env && *env) return env;
   std::error_code ec;
   fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   fs::path dir = ec ? fs::path(".") : exe.parent_path();
-  return (dir / ".." / "lib" / "tessera_display_oiio.so").lexically_normal().string();
+  // TIFF (the default display) has a module of its own on libtiff: loading OpenImageIO's
+  // libraries costs more than rendering a small frame (DisplayTiff.cpp).
+  std::string module =
+      formatOf(type).oiioFormat == "tiff" ? "tessera_display_tiff.so" : "tessera_display_oiio.so";
+  return (dir / ".." / "lib" / module).lexically_normal().string();
 }
 
 namespace {
@@ -78,9 +83,8 @@ struct DisplayModule {
   std::string error;  // why it could not be loaded
 };
 
-DisplayModule loadDisplayModule() {
+DisplayModule loadDisplayModule(const std::string& path) {
   DisplayModule m;
-  std::string path = displayModulePath();
   // RTLD_LOCAL: OpenImageIO's symbols stay inside the module. Never closed: its libraries'
   // static destructors would run while other threads may still use them.
   void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -105,25 +109,25 @@ DisplayModule loadDisplayModule() {
 }
 
 std::mutex moduleMutex;
-std::shared_future<DisplayModule> moduleFuture;
+std::map<std::string, std::shared_future<DisplayModule>> moduleFutures;  // by path
 
-const std::shared_future<DisplayModule>& startModuleLoad() {
+const std::shared_future<DisplayModule>& startModuleLoad(const std::string& path) {
   std::lock_guard<std::mutex> lock(moduleMutex);
-  if (!moduleFuture.valid())
-    moduleFuture = std::async(std::launch::async, loadDisplayModule).share();
-  return moduleFuture;
+  std::shared_future<DisplayModule>& f = moduleFutures[path];
+  if (!f.valid()) f = std::async(std::launch::async, loadDisplayModule, path).share();
+  return f;
 }
 
-TesseraDisplayWriteFn displayWriter() {
-  const DisplayModule& m = startModuleLoad().get();
+TesseraDisplayWriteFn displayWriter(const std::string& type) {
+  const DisplayModule& m = startModuleLoad(displayModulePath(type)).get();
   if (!m.write) throw OutputError(m.error);
   return m.write;
 }
 
 }  // namespace
 
-void preloadDisplayModule() {
-  startModuleLoad();
+void preloadDisplayModule(const std::string& type) {
+  startModuleLoad(displayModulePath(type));
 }
 
 PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
@@ -236,7 +240,7 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
                       "\" does not exist");
   // The writer module (loaded in the background since start-up, or now): a missing module is
   // an error before anything is created.
-  TesseraDisplayWriteFn writeImage = displayWriter();
+  TesseraDisplayWriteFn writeImage = displayWriter(spec.type);
   // Temporary file in the same directory (rename is atomic within a file system); its
   // extension is the real one so OpenImageIO's writers are happy with it. Creating it is
   // also the writability check (access() says yes to root even where creation fails).

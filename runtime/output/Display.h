@@ -1,5 +1,5 @@
-// Displays: writes the hider's filtered pixels to image files through OpenImageIO (in a
-// run-time loaded module, see below), after
+// Displays: writes the hider's filtered pixels to image files through libtiff or OpenImageIO (in
+// run-time loaded modules, see below), after
 // RenderMan's Exposure and Quantize. Headless: a "framebuffer" display writes a file too.
 //
 //   Display types: "tiff", "file" (= tiff), "png", "openexr" / "exr", "framebuffer"
@@ -58,13 +58,16 @@ struct DisplayResult {
 // mode, directory not writable, OpenImageIO failure); no partial file is left behind.
 DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec);
 
-// The image writer is a plug-in, tessera_display_oiio.so (DisplayModule.h), found at
-// displayModulePath(): $TESSERA_DISPLAY_MODULE, else ../lib/ next to the executable.
-// preloadDisplayModule() starts loading it on a background thread (idempotent, cheap), so the
-// load overlaps parsing and rendering; writeDisplay() waits for it (or loads it itself) and
-// throws OutputError naming the path and dlerror() when it cannot be loaded.
-void preloadDisplayModule();
-std::string displayModulePath();
+// Image writers are plug-ins (DisplayModule.h) in ../lib/ next to the executable:
+// tessera_display_tiff.so (libtiff) for the "tiff", "file" and "framebuffer" types,
+// tessera_display_oiio.so (OpenImageIO) for the others; $TESSERA_DISPLAY_MODULE replaces both.
+// displayModulePath(type) says which. preloadDisplayModule(type) starts loading a type's module
+// on a background thread (idempotent); writeDisplay() waits for it (or loads it itself) and
+// throws OutputError naming the path and dlerror() when it cannot be loaded. (Loading
+// OpenImageIO's libraries in the background holds the dynamic loader's lock, which stalls
+// lavapipe's threads: preload only where the load would otherwise follow the render.)
+void preloadDisplayModule(const std::string& type);
+std::string displayModulePath(const std::string& type);
 
 // The channel values that would be written, before type conversion (tests, imagers):
 // width*height*channels floats, quantized values as floats.

@@ -1,0 +1,111 @@
+// tessera_display_tiff.so: the display module of the "tiff" / "file" display types, written
+// with libtiff directly (as PRMan's and Aqsis's tiff drivers are). OpenImageIO writes every
+// other format (tessera_display_oiio.so), but Debian's OpenImageIO links 261 shared
+// libraries, and loading them costs 0.5-1.2 s of CPU per render on a 2-core machine, more
+// than a whole 640x480 frame; libtiff brings a dozen. The files are what OpenImageIO's TIFF
+// writer makes: contiguous samples, RGB (or min-is-black) plus extra samples with associated
+// (premultiplied) alpha, data window origin in XPOSITION/YPOSITION with unit resolution, full
+// size in the PIXAR_IMAGEFULL* tags, deflate with a predictor.
+#include <tiffio.h>
+
+#include <algorithm>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "runtime/output/DisplayModule.h"
+
+namespace {
+
+// libtiff reports through process-wide handlers: the last message of this thread's write.
+thread_local std::string lastTiffError;
+
+void onTiffError(const char* module, const char* fmt, va_list ap) {
+  char buf[512];
+  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  lastTiffError = std::string(module ? module : "libtiff") + ": " + buf;
+}
+
+int failWith(const std::string& why, char* error, size_t errorSize) {
+  if (error && errorSize) std::snprintf(error, errorSize, "%s", why.c_str());
+  return 1;
+}
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) int tessera_display_abi_version(void) {
+  return TESSERA_DISPLAY_ABI_VERSION;
+}
+
+extern "C" __attribute__((visibility("default"))) int tessera_display_write(
+    const TesseraDisplayImage* image, char* error, size_t errorSize) {
+  if (std::strcmp(image->format, "tiff") != 0)
+    return failWith(std::string("the tiff display module cannot write ") + image->format, error,
+                    errorSize);
+  const int n = image->channelCount, bits = image->bits;
+  if (n < 1 || image->width < 1 || image->height < 1 || !(bits == 8 || bits == 16 || bits == 32))
+    return failWith("tiff: bad image description", error, errorSize);
+  TIFFSetErrorHandler(onTiffError);
+  TIFFSetWarningHandler(nullptr);  // unknown-tag chatter is not the user's business
+  lastTiffError.clear();
+  TIFF* tif = TIFFOpen(image->path, "w");
+  if (!tif)
+    return failWith("tiff: cannot create " + std::string(image->path) + ": " + lastTiffError, error,
+                    errorSize);
+
+  // Colour channels first (the Display code orders them R, G, B, A, Z).
+  auto name = [&](int i) { return std::string(image->channelNames[i]); };
+  const bool rgb = n >= 3 && name(0) == "R" && name(1) == "G" && name(2) == "B";
+  const int base = rgb ? 3 : 1;
+  std::vector<uint16_t> extra;
+  for (int i = base; i < n; ++i)
+    extra.push_back(name(i) == "A" ? EXTRASAMPLE_ASSOCALPHA : EXTRASAMPLE_UNSPECIFIED);
+
+  const uint32_t rows = uint32_t(std::max(1, std::min(image->height, 64)));
+  TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, uint32_t(image->width));
+  TIFFSetField(tif, TIFFTAG_IMAGELENGTH, uint32_t(image->height));
+  TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, uint16_t(n));
+  TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, uint16_t(bits));
+  TIFFSetField(tif, TIFFTAG_SAMPLEFORMAT, bits == 32 ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT);
+  TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, rgb ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK);
+  TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+  TIFFSetField(tif, TIFFTAG_ORIENTATION, ORIENTATION_TOPLEFT);
+  if (!extra.empty()) TIFFSetField(tif, TIFFTAG_EXTRASAMPLES, uint16_t(extra.size()), extra.data());
+  TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, rows);
+  TIFFSetField(tif, TIFFTAG_COMPRESSION, COMPRESSION_ADOBE_DEFLATE);
+  TIFFSetField(tif, TIFFTAG_PREDICTOR, bits == 32 ? PREDICTOR_FLOATINGPOINT : PREDICTOR_HORIZONTAL);
+  TIFFSetField(tif, TIFFTAG_ZIPQUALITY, 4);  // most of level 6's size at a third of its time
+  TIFFSetField(tif, TIFFTAG_SOFTWARE, "Tessera");
+  // Data window within the full image (crop windows), as OpenImageIO writes and reads it.
+  TIFFSetField(tif, TIFFTAG_RESOLUTIONUNIT, RESUNIT_NONE);
+  TIFFSetField(tif, TIFFTAG_XRESOLUTION, 1.0f);
+  TIFFSetField(tif, TIFFTAG_YRESOLUTION, 1.0f);
+  if (image->originX || image->originY) {
+    TIFFSetField(tif, TIFFTAG_XPOSITION, float(image->originX));
+    TIFFSetField(tif, TIFFTAG_YPOSITION, float(image->originY));
+  }
+  if (image->fullWidth != image->width || image->fullHeight != image->height || image->originX ||
+      image->originY) {
+    TIFFSetField(tif, TIFFTAG_PIXAR_IMAGEFULLWIDTH, uint32_t(image->fullWidth));
+    TIFFSetField(tif, TIFFTAG_PIXAR_IMAGEFULLLENGTH, uint32_t(image->fullHeight));
+  }
+
+  // The predictor works in place on the strip buffer, so strips are written from a copy.
+  const size_t rowBytes = size_t(image->width) * size_t(n) * size_t(bits / 8);
+  const auto* src = static_cast<const unsigned char*>(image->pixels);
+  std::vector<unsigned char> strip;
+  bool ok = true;
+  for (uint32_t y = 0, s = 0; ok && y < uint32_t(image->height); y += rows, ++s) {
+    uint32_t h = std::min<uint32_t>(rows, uint32_t(image->height) - y);
+    strip.assign(src + y * rowBytes, src + (y + h) * rowBytes);
+    ok = TIFFWriteEncodedStrip(tif, s, strip.data(), tmsize_t(strip.size())) >= 0;
+  }
+  if (ok) ok = TIFFFlush(tif) == 1;
+  TIFFClose(tif);
+  if (!ok)
+    return failWith("tiff: writing " + std::string(image->path) + " failed: " + lastTiffError,
+                    error, errorSize);
+  return 0;
+}
