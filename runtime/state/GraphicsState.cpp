@@ -199,6 +199,7 @@ void GraphicsState::request(const rib::Request& r) {
   const std::string& n = r.name;
   if (aborted_) return;             // ErrorHandler "abort" without an abort handler
   if (interceptRequest(r)) return;  // motion blocks, objects, detail, ErrorHandler (Motion.cpp)
+  if (proceduralRequest(r)) return;  // Procedural expansion (Procedural.cpp)
   std::vector<float> v = numbers(r);
   auto need = [&](size_t count) {
     if (v.size() >= count) return true;
@@ -262,6 +263,7 @@ void GraphicsState::request(const rib::Request& r) {
     world_.lights.clear();
     world_.coordinateSystems = coordSysBeforeWorld_;
     scopedCoordSys_.clear();
+    endWorldObjects();
   } else if (n == "AttributeBegin") {
     blocks_.push_back('A');
     pushTransform(transforms_.back());
@@ -531,6 +533,15 @@ void GraphicsState::request(const rib::Request& r) {
     a.vstep = steps[1];
   } else if (n == "Attribute") {
     handleAttribute(r);
+  } else if (n == "Matte" && !v.empty()) {
+    mutableAttributes().matte = v[0] != 0;  // read by attribute("Matte")
+  } else if (n == "GeometricApproximation" && stringArg(r, 0) && !v.empty()) {
+    mutableAttributes().geometricApproximation[*stringArg(r, 0)] = v[0];
+  } else if (n == "DepthOfField") {
+    // Stored for option("DepthOfField"); no arguments: a pinhole camera again.
+    options_.depthOfField = v.size() >= 3 ? std::array<float, 3>{v[0], v[1], v[2]}
+                                          : std::array<float, 3>{3.4e38f, 0, 0};
+    warnOnce(r, "DepthOfField", "DepthOfField is not rendered yet (option() reads it)");
   }
   // ---- Geometry ----
   else if (n == "Sphere" || n == "Cylinder" || n == "Cone" || n == "Disk" || n == "Paraboloid" ||

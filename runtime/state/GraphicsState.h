@@ -65,6 +65,8 @@ struct Options {
   std::string searchPath(const std::string& kind) const;  // "@" when never set
   float shutterOpen = 0, shutterClose = 0;                // Shutter
   float relativeDetail = 1;                               // RelativeDetail
+  // DepthOfField fstop, focal length, focal distance (stored for option(); not rendered yet).
+  std::array<float, 3> depthOfField{3.4e38f, 0, 0};
   Matrix worldToCamera;                                   // the CTM at WorldBegin
 
   float effectiveFrameAspect() const {
@@ -86,6 +88,8 @@ struct Attributes {
   float displacementBound = 0;  // Attribute "displacementbound" "sphere", in object space units
   std::string identifier;
   std::map<std::string, rib::ParamList> user;  // Attribute "name" params
+  bool matte = false;                          // Matte (stored for attribute(); not rendered yet)
+  std::map<std::string, float> geometricApproximation;  // GeometricApproximation type value
   // Level of detail (Detail.cpp): the Detail bound (object space, xmin xmax ymin ymax zmin zmax)
   // with the object -> camera transform at the Detail request, and DetailRange.
   bool hasDetail = false;
@@ -174,6 +178,15 @@ class GraphicsState : public rib::RequestHandler {
   const std::map<std::string, ObjectDefinition>& objects() const { return objects_; }
   // Called by the renderer on a GPU failure etc. so the CLI exit status tells.
   void setSourceFile(const std::string& f) { world_.sourceFile = f; }
+  // The RI C API's queries (Procedural.cpp): RiTransformPoints, and the detail / view culling
+  // of a procedural's bound (also used for the Procedural requests themselves).
+  bool transformPoints(const std::string& fromSpace, const std::string& toSpace, size_t n,
+                       float* xyz) override;
+  bool proceduralDetail(const float bound[6], float* detail) override;
+  // A space's (space -> camera) transform at the current state; false if unknown.
+  bool spaceToCamera(const std::string& space, Matrix* out) const;
+  // Procedurals nest at most this deep (one that emits itself is reported, not followed).
+  static constexpr int kMaxProceduralDepth = 32;
 
  private:
   void report(rib::Severity s, const rib::Request& r, const std::string& message);
@@ -208,6 +221,12 @@ class GraphicsState : public rib::RequestHandler {
   void pushTransform(const Matrix& m);
   void popTransform();
   void warnOnce(const rib::Request& r, const std::string& key, const std::string& message);
+  // Procedural.cpp: expands Procedural requests (DelayedReadArchive, RunProgram, DynamicLoad)
+  // at once; true when it handled the request (it also watches Declare for nested readers).
+  bool proceduralRequest(const rib::Request& r);
+  void expandProcedural(const rib::Request& r);
+  // Objects.cpp: objects defined inside a world block end with it.
+  void endWorldObjects();
 
   WorldRenderer* renderer_;
   DiagnosticSink diagnostics_;
@@ -246,6 +265,14 @@ class GraphicsState : public rib::RequestHandler {
   ObjectDefinition defining_;
   size_t objectBlockDepth_ = 0;
   int objectSequence_ = 0;
+  // Objects defined inside the current world block (removed at WorldEnd), and those removed,
+  // for a clear message when a later world instances one.
+  std::vector<std::string> worldObjects_;
+  std::map<std::string, rib::SourceLoc> endedObjects_;
+  // Procedural.cpp: running RunProgram processes, loaded DynamicLoad modules, declarations.
+  struct ProceduralRuntime;
+  std::shared_ptr<ProceduralRuntime> procedurals_;
+  int proceduralDepth_ = 0;
   // Coordinate systems: those named before WorldBegin (restored at WorldEnd), and the
   // ScopedCoordinateSystem entries to undo when their block ends (Motion.cpp).
   std::map<std::string, Matrix> coordSysBeforeWorld_;

@@ -49,15 +49,39 @@ void GraphicsState::objectEnd(const rib::Request& r) {
   blocks_.pop_back();
   popTransform();
   attributes_.pop_back();
+  // RISpec: an object defined inside a world block is valid until its WorldEnd; one defined
+  // outside persists until its enclosing FrameEnd (or the end of the stream).
+  if (inWorld_) worldObjects_.push_back(definingObject_);
+  endedObjects_.erase(definingObject_);
   objects_[definingObject_] = std::move(defining_);
   defining_ = ObjectDefinition{};
   definingObject_.clear();
+}
+
+void GraphicsState::endWorldObjects() {
+  for (const std::string& handle : worldObjects_) {
+    auto it = objects_.find(handle);
+    if (it == objects_.end()) continue;
+    endedObjects_[handle] = it->second.loc;
+    objects_.erase(it);
+  }
+  worldObjects_.clear();
 }
 
 void GraphicsState::objectInstance(const rib::Request& r) {
   std::string handle = r.args.empty() ? std::string() : handleText(r.args[0]);
   auto it = objects_.find(handle);
   if (it == objects_.end()) {
+    auto ended = endedObjects_.find(handle);
+    if (ended != endedObjects_.end()) {
+      const rib::SourceLoc& d = ended->second;
+      report(rib::Severity::Error, r,
+             "ObjectInstance: object \"" + handle +
+                 "\" was defined inside an earlier world block (" + d.file + ":" +
+                 std::to_string(d.line) +
+                 ") and ended with its WorldEnd; define it before WorldBegin to reuse it");
+      return;
+    }
     report(rib::Severity::Error, r, "ObjectInstance: unknown object \"" + handle + "\"");
     return;
   }

@@ -176,10 +176,22 @@ RtVoid RiErrorAbort(RtInt code, RtInt severity, char* msg) {
 }
 
 // The built-in procedurals are recognised by address (RiProcedural turns them into
-// Procedural requests); called directly they do nothing.
-RtVoid RiProcDelayedReadArchive(RtPointer, RtFloat) {}
-RtVoid RiProcRunProgram(RtPointer, RtFloat) {}
-RtVoid RiProcDynamicLoad(RtPointer, RtFloat) {}
+// Procedural requests); called directly (e.g. from another procedural's Subdivide) they emit a
+// Procedural request with an unbounded bound, which the renderer expands at once.
+namespace {
+void emitBuiltinProcedural(const char* kind, RtPointer data);
+}
+RtVoid RiProcDelayedReadArchive(RtPointer data, RtFloat) {
+  emitBuiltinProcedural("DelayedReadArchive", data);
+}
+RtVoid RiProcRunProgram(RtPointer data, RtFloat) {
+  emitBuiltinProcedural("RunProgram", data);
+}
+RtVoid RiProcDynamicLoad(RtPointer data, RtFloat) {
+  emitBuiltinProcedural("DynamicLoad", data);
+}
+// RiProcFree frees what the caller allocated for the built-in procedurals: PRMan's convention
+// is one malloc'ed array of string pointers (the strings themselves belong to the caller).
 RtVoid RiProcFree(RtPointer data) {
   std::free(data);
 }
@@ -816,10 +828,20 @@ RtVoid RiCoordSysTransform(RtToken space) {
   q.s(space);
   emit(q.r);
 }
-RtPoint* RiTransformPoints(RtToken, RtToken, RtInt, RtPoint[]) {
-  riError(RIE_UNIMPLEMENT, RIE_ERROR,
-          "RiTransformPoints: the transformations live in the renderer, not the API");
-  return nullptr;
+RtPoint* RiTransformPoints(RtToken fromspace, RtToken tospace, RtInt n, RtPoint points[]) {
+  Context* c = ctx("RiTransformPoints");
+  if (!c || !fromspace || !tospace || n < 0 || (n > 0 && !points)) return nullptr;
+  // The transformations live in the graphics state the context feeds (a renderer's); a RIB
+  // writer keeps none.
+  if (c->writesRib) {
+    riError(
+        RIE_INCAPABLE, RIE_WARNING,
+        "RiTransformPoints: coordinate systems are known only when rendering (RiBegin(RI_NULL))");
+    return nullptr;
+  }
+  if (!c->out->transformPoints(fromspace, tospace, size_t(n), n > 0 ? &points[0][0] : nullptr))
+    return nullptr;  // RISpec: NULL when a space is unknown (or the transform is singular)
+  return points;
 }
 RtVoid RiTransformBegin(void) {
   simple("TransformBegin");
@@ -1059,20 +1081,55 @@ RtVoid RiBlobbyV(RtInt nleaf, RtInt ncode, RtInt code[], RtInt nflt, RtFloat flt
   q.sa(str, size_t(std::max(0, nstr)));
   withParams(q, n, tokens, parms);
 }
+namespace {
+// Nesting of user subdivide functions (a Subdivide that calls RiProcedural ...).
+int gUserProceduralDepth = 0;
+constexpr int kMaxUserProceduralDepth = 64;
+
+void emitProcedural(const char* kind, RtPointer data, const float* bound) {
+  char** s = static_cast<char**>(data);
+  if (!s) {
+    riError(RIE_MISSINGDATA, RIE_ERROR, std::string("RiProcedural ") + kind + ": no data");
+    return;
+  }
+  Req q("Procedural");
+  q.s(kind).sa(s, std::strcmp(kind, "DelayedReadArchive") == 0 ? 1 : 2).fa(bound, 6);
+  emit(q.r);
+}
+
+void emitBuiltinProcedural(const char* kind, RtPointer data) {
+  if (!ctx(kind)) return;
+  const float everywhere[6] = {-1e38f, 1e38f, -1e38f, 1e38f, -1e38f, 1e38f};
+  emitProcedural(kind, data, everywhere);
+}
+}  // namespace
+
 RtVoid RiProcedural(RtPointer data, RtBound bound, RtProcSubdivFunc subdivfunc,
                     RtProcFreeFunc freefunc) {
-  if (!ctx("RiProcedural")) return;
+  Context* c = ctx("RiProcedural");
+  if (!c) return;
   const char* kind = subdivfunc == RiProcDelayedReadArchive ? "DelayedReadArchive"
                      : subdivfunc == RiProcRunProgram       ? "RunProgram"
                      : subdivfunc == RiProcDynamicLoad      ? "DynamicLoad"
                                                             : nullptr;
   if (kind) {
-    char** s = static_cast<char**>(data);
-    Req q("Procedural");
-    q.s(kind).sa(s, std::strcmp(kind, "DelayedReadArchive") == 0 ? 1 : 2).fa(bound, 6);
-    emit(q.r);
+    // The renderer expands (or culls) it; RIB output keeps the request.
+    emitProcedural(kind, data, bound);
   } else if (subdivfunc) {
-    subdivfunc(data, float(RI_INFINITY));
+    // A user function runs now (RIB output cannot hold it), with the detail the graphics state
+    // computes for the bound (RI_INFINITY when writing RIB); one outside the view is skipped.
+    float detail = float(RI_INFINITY);
+    const float everywhere[6] = {-1e38f, 1e38f, -1e38f, 1e38f, -1e38f, 1e38f};
+    const bool visible = c->out->proceduralDetail(bound ? bound : everywhere, &detail);
+    if (gUserProceduralDepth >= kMaxUserProceduralDepth) {
+      riError(RIE_NESTING, RIE_ERROR,
+              "RiProcedural: procedurals nested more than " +
+                  std::to_string(kMaxUserProceduralDepth) + " deep (recursive subdivide?)");
+    } else if (visible) {
+      ++gUserProceduralDepth;
+      subdivfunc(data, detail);
+      --gUserProceduralDepth;
+    }
   }
   if (freefunc) freefunc(data);
 }

@@ -99,6 +99,28 @@ class RequestHandler {
     (void)type;
     (void)text;
   }
+
+  // What the RI C API asks the handler that keeps a graphics state (the renderer's); a handler
+  // that keeps none (a RIB writer) answers with these defaults.
+  // RiTransformPoints: transforms n points (x y z each) in place from one coordinate system to
+  // another ("object", "world", "camera", "shader", "screen", "NDC", "raster" or a
+  // CoordinateSystem name), at the current state; false if a space is unknown.
+  virtual bool transformPoints(const std::string& fromSpace, const std::string& toSpace, size_t n,
+                               float* xyz) {
+    (void)fromSpace;
+    (void)toSpace;
+    (void)n;
+    (void)xyz;
+    return false;
+  }
+  // RiProcedural with a user subdivide function: false when the object-space bound (xmin xmax
+  // ymin ymax zmin zmax, current transform) lies entirely outside the view, so the procedural
+  // is not expanded; else *detail = the bound's raster-space area (1e38 when not known).
+  virtual bool proceduralDetail(const float bound[6], float* detail) {
+    (void)bound;
+    *detail = 1e38f;
+    return true;
+  }
 };
 
 }  // namespace tessera::rib
