@@ -139,15 +139,29 @@ void EditFilter::beforeWorld() {
     emit(d);
   }
   for (const Request& r : opt_.insertBeforeWorld) emit(r);
-  if (!opt_.camera.empty()) {
-    if (!haveCamera_) {
-      problems_.push_back("camera \"" + opt_.camera + "\" is not defined before WorldBegin");
+  if (!opt_.camera.empty() || opt_.cameraIndex >= 0) {
+    const SavedCamera* cam = nullptr;
+    if (!opt_.camera.empty()) {
+      for (const SavedCamera& c : cameras_)  // the last definition of the name wins
+        if (c.name == opt_.camera) cam = &c;
+      if (!cam)
+        problems_.push_back("camera \"" + opt_.camera + "\" is not defined before WorldBegin");
     } else {
-      if (savedProjection_) emit(*savedProjection_);
+      if (size_t(opt_.cameraIndex) < cameras_.size()) cam = &cameras_[size_t(opt_.cameraIndex)];
+      if (!cam)
+        problems_.push_back("camera index " + std::to_string(opt_.cameraIndex) +
+                            " is not defined before WorldBegin (" +
+                            std::to_string(cameras_.size()) + " Camera request(s) in force)");
+    }
+    if (cam) {
+      // Projection first: it resets the transform that the Transform below then sets.
+      if (cam->projection) emit(*cam->projection);
+      if (cam->screenWindow) emit(*cam->screenWindow);
+      if (cam->clipping) emit(*cam->clipping);
       Request t = make("Transform");
       t.args.resize(1);
       t.args[0].kind = Arg::Kind::FloatArray;
-      t.args[0].fa.assign(cameraCtm_.m, cameraCtm_.m + 16);
+      t.args[0].fa.assign(cam->ctm.m, cam->ctm.m + 16);
       emit(t);
     }
   }
@@ -250,8 +264,24 @@ void EditFilter::process(const Request& in) {
   // Requests held at a block start are replayed here; AttributeBegin depth was counted.
   if (n == "FrameBegin") {
     sawFormat_ = sawDisplay_ = sawPixelSamples_ = false;
+    FrameSaved saved;
+    saved.ctm = ctm_;
+    if (projection_) saved.projection = std::make_unique<Request>(*projection_);
+    saved.screenWindow = screenWindow_;
+    saved.clipping = clipping_;
+    frames_.push_back(std::move(saved));
     emit(in);
     return;
+  }
+  if (n == "FrameEnd" && !frames_.empty()) {
+    // The frame's options and cameras end with it.
+    FrameSaved& saved = frames_.back();
+    ctm_ = saved.ctm;
+    projection_ = std::move(saved.projection);
+    screenWindow_ = saved.screenWindow;
+    clipping_ = saved.clipping;
+    frames_.pop_back();
+    while (!cameras_.empty() && cameras_.back().frameDepth > frames_.size()) cameras_.pop_back();
   }
   if (n == "WorldBegin") {
     beforeWorld();
@@ -270,7 +300,6 @@ void EditFilter::process(const Request& in) {
   if (n == "WorldEnd") {
     inWorld_ = false;
     sawFormat_ = sawDisplay_ = sawPixelSamples_ = false;
-    haveCamera_ = false;
     identity(ctm_.m);
     ctmStack_.clear();
     emit(in);
@@ -323,10 +352,19 @@ void EditFilter::process(const Request& in) {
     } else if ((n == "Skew" || n == "Perspective") && !opt_.camera.empty()) {
       problems_.push_back(in.loc.file + ":" + std::to_string(in.loc.line) + ": " + n +
                           " in the camera transform is not supported by --camera (ignored)");
-    } else if (n == "Camera" && !opt_.camera.empty() && in.args[0].s == opt_.camera) {
-      haveCamera_ = true;
-      cameraCtm_ = ctm_;
-      if (projection_) savedProjection_ = std::make_unique<Request>(*projection_);
+    } else if (n == "ScreenWindow") {
+      screenWindow_ = std::make_shared<Request>(in);
+    } else if (n == "Clipping") {
+      clipping_ = std::make_shared<Request>(in);
+    } else if (n == "Camera" && !in.args.empty()) {
+      SavedCamera c;
+      c.name = in.args[0].s;
+      c.ctm = ctm_;
+      if (projection_) c.projection = std::make_shared<Request>(*projection_);
+      c.screenWindow = screenWindow_;
+      c.clipping = clipping_;
+      c.frameDepth = frames_.size();
+      cameras_.push_back(std::move(c));
     }
     if (concat) mul(t, ctm_.m, ctm_.m);
   }

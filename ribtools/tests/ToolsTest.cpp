@@ -256,6 +256,73 @@ TEST(Tools, EditSelectsCamera) {
   EXPECT_NE(problems[0].find("camera \"nope\" is not defined"), std::string::npos);
 }
 
+// Cameras by index, with the ScreenWindow and Clipping saved by Camera; a frame's cameras end
+// with it while those defined before any frame persist.
+TEST(Tools, EditSelectsCameraByIndexWithItsScreenWindowAndClipping) {
+  const std::string rib =
+      "Projection \"perspective\" \"fov\" [30] ScreenWindow -2 2 -1 1 Clipping 0.5 50 "
+      "Translate 0 0 7 Camera \"a\"\n"
+      "FrameBegin 1\n"
+      "Identity Projection \"orthographic\" ScreenWindow -4 4 -3 3 Clipping 1 10 Translate 1 2 3 "
+      "Camera \"b\"\n"
+      "Identity Projection \"perspective\" \"fov\" [60] Translate 0 0 1\n"
+      "WorldBegin WorldEnd FrameEnd\n"
+      "FrameBegin 2 WorldBegin WorldEnd FrameEnd\n";
+  auto run = [&](EditOptions o, std::vector<std::string>* problems) {
+    Collector c;
+    EditFilter f(c, o);
+    Reader r(f);
+    r.setExpandArchives(false);
+    EXPECT_TRUE(r.readString(rib, "cams.rib"));
+    f.finish();
+    *problems = f.problems();
+    return c.requests;
+  };
+  auto beforeWorld = [](const std::vector<Request>& rs, int which, const std::string& name) {
+    // The last `name` request before the which-th WorldBegin.
+    const Request* found = nullptr;
+    int worlds = 0;
+    for (const Request& r : rs) {
+      if (r.name == "WorldBegin" && worlds++ == which) break;
+      if (r.name == name) found = &r;
+    }
+    return found;
+  };
+  std::vector<std::string> problems;
+  EditOptions byIndex;
+  byIndex.cameraIndex = 1;  // "b", defined in frame 1
+  auto rs = run(byIndex, &problems);
+  ASSERT_EQ(problems.size(), 1u);  // frame 2 has only "a"
+  EXPECT_NE(problems[0].find("camera index 1 is not defined before WorldBegin (1 Camera"),
+            std::string::npos)
+      << problems[0];
+  const Request* proj = beforeWorld(rs, 0, "Projection");
+  ASSERT_TRUE(proj);
+  EXPECT_EQ(proj->s(0), "orthographic");
+  const Request* sw = beforeWorld(rs, 0, "ScreenWindow");
+  ASSERT_TRUE(sw);
+  EXPECT_EQ(sw->f(0), -4.0f);
+  EXPECT_EQ(sw->f(3), 3.0f);
+  EXPECT_EQ(beforeWorld(rs, 0, "Clipping")->f(1), 10.0f);
+  const Request* t = beforeWorld(rs, 0, "Transform");
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->fa(0)[12], 1.0f);  // Translate 1 2 3 (row-vector translation row)
+  EXPECT_EQ(t->fa(0)[13], 2.0f);
+  EXPECT_EQ(t->fa(0)[14], 3.0f);
+
+  EditOptions first;
+  first.cameraIndex = 0;  // "a": defined before the frames, so in force in both
+  rs = run(first, &problems);
+  EXPECT_TRUE(problems.empty());
+  for (int w = 0; w < 2; ++w) {
+    ASSERT_TRUE(beforeWorld(rs, w, "Transform")) << w;
+    EXPECT_EQ(beforeWorld(rs, w, "Transform")->fa(0)[14], 7.0f);
+    EXPECT_EQ(beforeWorld(rs, w, "Projection")->param("fov")->floats[0], 30.0f);
+    EXPECT_EQ(beforeWorld(rs, w, "ScreenWindow")->f(0), -2.0f);
+    EXPECT_EQ(beforeWorld(rs, w, "Clipping")->f(0), 0.5f);
+  }
+}
+
 TEST(Tools, CatRoundTripsThroughFiles) {
   InDataDir in;
   Collector orig;

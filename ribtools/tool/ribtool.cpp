@@ -38,6 +38,8 @@ const char* kUsage = R"(usage: ribtool <verb> [options] [file.rib ...]   ("-" or
       --param SHADER TOKEN VALUE set a parameter of SHADER (VALUE in RIB syntax, TOKEN may
                                  carry an inline declaration: "uniform float Kx")
       --camera NAME              render through the camera saved by Camera "NAME"
+                                 (its transform, Projection, ScreenWindow and Clipping)
+      --camera-index N           ... by the N-th Camera request in force (0 = first)
   read [in.rib ...]      parse only (no output): requests, values, bytes, seconds, MB/s
   cat [in.rib ...]       re-emit the stream; to stdout or -o out
       --ascii | --binary   --gzip   --expand (inline ReadArchive)
@@ -147,7 +149,13 @@ int runEdit(Args& a) {
       o.shaderParams[shader].push_back(reqs[0].params[0]);
     } else if (s == "--camera" && a.need(1))
       o.camera = a.next();
-    else if (s == "-o" && a.need(1))
+    else if (s == "--camera-index" && a.need(1)) {
+      const std::string v = a.next();
+      char* end = nullptr;
+      long idx = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end || idx < 0) return fail("bad --camera-index " + v);
+      o.cameraIndex = int(idx);
+    } else if (s == "-o" && a.need(1))
       output = a.next();
     else if (s == "--binary")
       w.encoding = Encoding::Binary;

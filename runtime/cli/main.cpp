@@ -11,6 +11,7 @@
 #include "runtime/output/Display.h"
 #include "runtime/render/Renderer.h"
 #include "runtime/state/GraphicsState.h"
+#include "runtime/state/SearchPath.h"
 #include "runtime/vk/Context.h"
 #include "tessera/rib/Reader.h"
 
@@ -37,6 +38,9 @@ class LazyRenderer : public tessera::state::WorldRenderer {
         sink_(std::move(sink)),
         stats_(stats) {}
   void renderWorld(const tessera::state::World& w) override {
+    // Display modules on Option "searchpath" "display" come before the built-in writers.
+    tessera::output::setDisplaySearchPath(
+        tessera::state::searchDirectories(w.options.searchPath("display"), {}));
     if (!renderer_) {
       ctx_ = future_.get();
       // The image writers load on a background thread while the world is diced and shaded;

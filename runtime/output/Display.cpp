@@ -124,15 +124,55 @@ TesseraDisplayWriteFn displayWriter(const std::string& type) {
   return m.write;
 }
 
+std::mutex searchPathMutex;
+std::vector<std::string> displaySearchDirs;
+
+bool isRegularFile(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
 }  // namespace
 
+void setDisplaySearchPath(std::vector<std::string> dirs) {
+  std::lock_guard<std::mutex> lock(searchPathMutex);
+  displaySearchDirs = std::move(dirs);
+}
+
+std::string findDisplayModule(const std::string& type) {
+  if (type.empty() || type.find('/') != std::string::npos) return {};
+  std::vector<std::string> dirs;
+  {
+    std::lock_guard<std::mutex> lock(searchPathMutex);
+    dirs = displaySearchDirs;
+  }
+  for (const std::string& d : dirs)
+    for (const std::string& name : {"tessera_display_" + type + ".so", type + ".so"})
+      if (isRegularFile(fs::path(d) / name)) return (fs::path(d) / name).string();
+  return {};
+}
+
 void preloadDisplayModule(const std::string& type) {
-  startModuleLoad(displayModulePath(type));
+  if (std::string found = findDisplayModule(type); !found.empty()) {
+    startModuleLoad(found);
+    return;
+  }
+  try {
+    startModuleLoad(displayModulePath(type));
+  } catch (const OutputError&) {
+    // An unknown type: writeDisplay() reports it with the display's name.
+  }
 }
 
 PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
                   std::vector<std::string>* warnings) {
-  Format format = formatOf(spec.type);
+  Format format;
+  try {
+    format = formatOf(spec.type);
+  } catch (const OutputError&) {
+    if (findDisplayModule(spec.type).empty()) throw;
+    format = {lower(spec.type), ""};  // a type of a module on the display search path
+  }
   std::string mode = lower(spec.mode);
   bool r = false, a = false, z = false;
   if (mode == "rgb")
@@ -221,7 +261,27 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
 
 DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
   DisplayResult result;
-  Format format = formatOf(spec.type);
+  // A module of the type on the display search path comes first; a type only it knows keeps
+  // the file name as given.
+  TesseraDisplayWriteFn searchPathWriter = nullptr;
+  std::string moduleProblem;
+  if (std::string found = findDisplayModule(spec.type); !found.empty()) {
+    const DisplayModule& m = startModuleLoad(found).get();
+    searchPathWriter = m.write;
+    moduleProblem = m.error;
+  }
+  Format format;
+  try {
+    format = formatOf(spec.type);
+  } catch (const OutputError& e) {
+    if (!searchPathWriter)
+      throw OutputError(moduleProblem.empty() ? std::string(e.what())
+                                              : moduleProblem + "; " + e.what());
+    format = {lower(spec.type), ""};
+  }
+  if (!moduleProblem.empty())
+    result.warnings.push_back(moduleProblem + " (display search path); using the built-in " +
+                              format.oiioFormat + " writer");
   if (spec.name.empty()) throw OutputError("display without a file name");
   fs::path path(spec.name);
   if (format.framebuffer) {
@@ -240,7 +300,7 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
                       "\" does not exist");
   // The writer module (loaded in the background since start-up, or now): a missing module is
   // an error before anything is created.
-  TesseraDisplayWriteFn writeImage = displayWriter(spec.type);
+  TesseraDisplayWriteFn writeImage = searchPathWriter ? searchPathWriter : displayWriter(spec.type);
   // Temporary file in the same directory (rename is atomic within a file system); its
   // extension is the real one so OpenImageIO's writers are happy with it. Creating it is
   // also the writability check (access() says yes to root even where creation fails).

@@ -69,6 +69,16 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec);
 void preloadDisplayModule(const std::string& type);
 std::string displayModulePath(const std::string& type);
 
+// Option "searchpath" "display" (as directories): before the built-in writers, writeDisplay()
+// looks there for a module of the display type, "tessera_display_<type>.so" or "<type>.so"
+// (the DisplayModule.h interface; PRMan looks for d_<type>.so the same way). A type only such a
+// module knows is written with the name as given and `format` = the type. A module that is
+// found but cannot be loaded is reported as a warning and the built-in writer is used, when
+// the type has one. Process-wide; the CLI sets it from each world's options.
+void setDisplaySearchPath(std::vector<std::string> dirs);
+// The module for `type` on the display search path; "" when there is none.
+std::string findDisplayModule(const std::string& type);
+
 // The channel values that would be written, before type conversion (tests, imagers):
 // width*height*channels floats, quantized values as floats.
 struct PixelData {

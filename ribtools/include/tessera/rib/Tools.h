@@ -44,6 +44,7 @@ struct EditOptions {
   std::map<std::string, std::string> shaderSwap;      // shader name -> new shader name
   std::map<std::string, std::vector<Param>> shaderParams;  // shader name -> params to set
   std::string camera;                                      // select the `Camera "name"` camera
+  int cameraIndex = -1;  // or the N-th Camera request in force (0 = the first defined)
 };
 
 // Parses RIB text (for --option / --param values) with the predefined declarations.
@@ -83,9 +84,23 @@ class EditFilter : public RequestHandler {
   };
   std::vector<Mat> ctmStack_;
   Mat ctm_;
-  std::unique_ptr<Request> projection_, savedProjection_;
-  bool haveCamera_ = false;
-  Mat cameraCtm_;
+  std::unique_ptr<Request> projection_;
+  // The camera description a `Camera` request saves (RISpec 3.2 / PRMan): its transform and the
+  // Projection, ScreenWindow and Clipping in force. Cameras defined in a frame end with it.
+  struct SavedCamera {
+    std::string name;
+    Mat ctm;
+    std::shared_ptr<Request> projection, screenWindow, clipping;
+    size_t frameDepth = 0;
+  };
+  std::vector<SavedCamera> cameras_;
+  std::shared_ptr<Request> screenWindow_, clipping_;
+  struct FrameSaved {
+    Mat ctm;
+    std::unique_ptr<Request> projection;
+    std::shared_ptr<Request> screenWindow, clipping;
+  };
+  std::vector<FrameSaved> frames_;
 };
 
 // ---- cat: re-emits the input as formatted ASCII, binary or gzip.
