@@ -221,6 +221,7 @@ void GraphicsState::request(const rib::Request& r) {
       return;
     }
     blocks_.pop_back();
+    endFrameObjects();
     options_ = savedOptions_.back();
     savedOptions_.pop_back();
     popTransform();

@@ -225,8 +225,9 @@ class GraphicsState : public rib::RequestHandler {
   // at once; true when it handled the request (it also watches Declare for nested readers).
   bool proceduralRequest(const rib::Request& r);
   void expandProcedural(const rib::Request& r);
-  // Objects.cpp: objects defined inside a world block end with it.
+  // Objects.cpp: objects defined inside a world block end with it, those of a frame with it.
   void endWorldObjects();
+  void endFrameObjects();
 
   WorldRenderer* renderer_;
   DiagnosticSink diagnostics_;
@@ -265,10 +266,12 @@ class GraphicsState : public rib::RequestHandler {
   ObjectDefinition defining_;
   size_t objectBlockDepth_ = 0;
   int objectSequence_ = 0;
-  // Objects defined inside the current world block (removed at WorldEnd), and those removed,
-  // for a clear message when a later world instances one.
+  // Objects defined inside the current world block (removed at WorldEnd), those defined in a
+  // frame outside its world (with the frame depth; removed at its FrameEnd), and those removed
+  // (definition and the block they ended with), for a clear message when one is instanced.
   std::vector<std::string> worldObjects_;
-  std::map<std::string, rib::SourceLoc> endedObjects_;
+  std::vector<std::pair<size_t, std::string>> frameObjects_;
+  std::map<std::string, std::pair<rib::SourceLoc, std::string>> endedObjects_;
   // Procedural.cpp: running RunProgram processes, loaded DynamicLoad modules, declarations.
   struct ProceduralRuntime;
   std::shared_ptr<ProceduralRuntime> procedurals_;

@@ -1,5 +1,7 @@
 // Retained objects (ObjectBegin/ObjectEnd/ObjectInstance), the route every primitive takes
 // into the world or an object definition, and CoordSysTransform to the camera's spaces.
+#include <algorithm>
+
 #include "runtime/state/Camera.h"
 #include "runtime/state/GraphicsState.h"
 
@@ -51,7 +53,11 @@ void GraphicsState::objectEnd(const rib::Request& r) {
   attributes_.pop_back();
   // RISpec: an object defined inside a world block is valid until its WorldEnd; one defined
   // outside persists until its enclosing FrameEnd (or the end of the stream).
-  if (inWorld_) worldObjects_.push_back(definingObject_);
+  const size_t frames = size_t(std::count(blocks_.begin(), blocks_.end(), 'F'));
+  if (inWorld_)
+    worldObjects_.push_back(definingObject_);
+  else if (frames > 0)
+    frameObjects_.push_back({frames, definingObject_});
   endedObjects_.erase(definingObject_);
   objects_[definingObject_] = std::move(defining_);
   defining_ = ObjectDefinition{};
@@ -62,10 +68,23 @@ void GraphicsState::endWorldObjects() {
   for (const std::string& handle : worldObjects_) {
     auto it = objects_.find(handle);
     if (it == objects_.end()) continue;
-    endedObjects_[handle] = it->second.loc;
+    endedObjects_[handle] = {it->second.loc, "world"};
     objects_.erase(it);
   }
   worldObjects_.clear();
+}
+
+void GraphicsState::endFrameObjects() {
+  // Called after the frame's block was popped: objects of deeper frames end.
+  const size_t frames = size_t(std::count(blocks_.begin(), blocks_.end(), 'F'));
+  while (!frameObjects_.empty() && frameObjects_.back().first > frames) {
+    auto it = objects_.find(frameObjects_.back().second);
+    if (it != objects_.end()) {
+      endedObjects_[it->first] = {it->second.loc, "frame"};
+      objects_.erase(it);
+    }
+    frameObjects_.pop_back();
+  }
 }
 
 void GraphicsState::objectInstance(const rib::Request& r) {
@@ -74,12 +93,14 @@ void GraphicsState::objectInstance(const rib::Request& r) {
   if (it == objects_.end()) {
     auto ended = endedObjects_.find(handle);
     if (ended != endedObjects_.end()) {
-      const rib::SourceLoc& d = ended->second;
+      const rib::SourceLoc& d = ended->second.first;
+      const std::string& block = ended->second.second;
       report(rib::Severity::Error, r,
-             "ObjectInstance: object \"" + handle +
-                 "\" was defined inside an earlier world block (" + d.file + ":" +
-                 std::to_string(d.line) +
-                 ") and ended with its WorldEnd; define it before WorldBegin to reuse it");
+             "ObjectInstance: object \"" + handle + "\" was defined inside an earlier " + block +
+                 " block (" + d.file + ":" + std::to_string(d.line) + ") and ended with its " +
+                 (block == "world" ? "WorldEnd; define it before WorldBegin"
+                                   : "FrameEnd; define it outside the frame") +
+                 " to reuse it");
       return;
     }
     report(rib::Severity::Error, r, "ObjectInstance: unknown object \"" + handle + "\"");

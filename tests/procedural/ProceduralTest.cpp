@@ -263,6 +263,20 @@ TEST(RunProgram, FailingProgramIsReportedAndRestartedForTheNextRequest) {
   EXPECT_EQ(calls->ints[0], 2);  // the restarted process answered "junk" and then this one
 }
 
+TEST(RunProgram, ProgramThatNeverAnswersIsStoppedAfterTheTimeout) {
+  ::setenv("TESSERA_PROCEDURAL_TIMEOUT", "0.2", 1);
+  Scene s(
+      "Procedural \"RunProgram\" [\"tessera_test_sphere_program\" \"hang\"] [-1 1 -1 1 -1 1]\n"
+      "Sphere 0.1 -0.1 0.1 360\n");
+  ::unsetenv("TESSERA_PROCEDURAL_TIMEOUT");
+  ASSERT_EQ(s.errors.size(), 1u);
+  EXPECT_NE(s.errorText().find("scene.rib:2: error: Procedural \"RunProgram\" "
+                               "\"tessera_test_sphere_program\": no answer"),
+            std::string::npos)
+      << s.errorText();
+  EXPECT_EQ(s.geometry().size(), 1u);  // and the render goes on
+}
+
 // ---------------------------------------------------------------- DynamicLoad
 
 TEST(DynamicLoad, SubdivideReachesTheGraphicsState) {
@@ -440,6 +454,31 @@ TEST(WorldObjects, ObjectsDefinedInAWorldEndWithIt) {
   ASSERT_EQ(cap.worlds.size(), 2u);
   EXPECT_EQ(cap.worlds[0].geometry.size(), 2u);
   EXPECT_EQ(cap.worlds[1].geometry.size(), 1u);  // "outer" still instances; the render goes on
+}
+
+TEST(WorldObjects, ObjectsDefinedInAFrameEndWithIt) {
+  Capture cap;
+  std::vector<rib::Diagnostic> errors;
+  state::GraphicsState gs(&cap, [&](const rib::Diagnostic& d) { errors.push_back(d); });
+  rib::Reader reader(gs);
+  reader.setDiagnosticHandler([&](const rib::Diagnostic& d) { errors.push_back(d); });
+  reader.readString(
+      "FrameBegin 1\n"
+      "ObjectBegin \"framed\" Sphere 1 -1 1 360 ObjectEnd\n"
+      "WorldBegin ObjectInstance \"framed\" WorldEnd\n"
+      "WorldBegin ObjectInstance \"framed\" WorldEnd\n"
+      "FrameEnd\n"
+      "FrameBegin 2 WorldBegin ObjectInstance \"framed\" WorldEnd FrameEnd\n",
+      "frames.rib");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(rib::formatDiagnostic(errors[0]),
+            "frames.rib:6: error: ObjectInstance: object \"framed\" was defined inside an "
+            "earlier frame block (frames.rib:2) and ended with its FrameEnd; define it outside "
+            "the frame to reuse it");
+  ASSERT_EQ(cap.worlds.size(), 3u);
+  EXPECT_EQ(cap.worlds[0].geometry.size(), 1u);  // valid in every world of its frame
+  EXPECT_EQ(cap.worlds[1].geometry.size(), 1u);
+  EXPECT_EQ(cap.worlds[2].geometry.size(), 0u);
 }
 
 // ---------------------------------------------------------------- rendered

@@ -2,7 +2,10 @@
 // writes, on stdout, a sphere of that radius at (x, y, 0) with the detail it was given and the
 // number of requests this process has answered (so a test can tell that the program was kept
 // running), then the \377 that ends an answer. "fail" as data makes it exit with status 3
-// without answering; "junk" makes it answer with a malformed request.
+// without answering; "junk" makes it answer with a malformed request; "hang" makes it never
+// answer.
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstring>
 
@@ -13,6 +16,8 @@ int main() {
     ++calls;
     double detail = 0, r = 0, x = 0, y = 0;
     if (std::strstr(line, "fail")) return 3;
+    if (std::strstr(line, "hang"))
+      for (;;) ::pause();
     if (std::strstr(line, "junk")) {
       std::printf("Sphere \"not a number\" 1 2 3\n%c", 0377);
       std::fflush(stdout);
