@@ -13,6 +13,7 @@
 #include "compiler/frontend/Builtins.h"
 #include "compiler/frontend/Sema.h"
 #include "tessera/embedded.h"
+#include "compiler/link/Fold.h"
 
 namespace tessera::sl {
 
@@ -216,6 +217,10 @@ class Gen {
   uint32_t intern(const std::string& s) { return g_.intern(s); }
 
   // ------------------------------------------------------------------------------------
+  // Compile-time values with the instance's specialised parameters (Fold.h).
+  ConstFolder folder(bool assumeParams = false) const {
+    return ConstFolder(cur_ ? cur_->values : nullptr, cur_ ? &cur_->params : nullptr, assumeParams);
+  }
   std::string privateGlobals() {
     return "TslGrid tsl_grid;\nuint tsl_k, tsl_kc, tsl_n, tsl_shaderMat, tsl_curLightType;\n"
            "bool tsl_lit;\nvec3 tsl_lightAxis;\nuint tsl_rng;\n"
@@ -422,6 +427,24 @@ class Gen {
       uint32_t per = el.kind == TypeKind::Matrix ? 16 : el.isTriple() ? 3 : 1;
       std::string h = tmp("h");
       out += ind() + "{\n";
+      {
+        // A specialised parameter is a constant of this instance's kernel.
+        std::vector<std::string> strs;
+        std::vector<float> floats;
+        auto lhsAt = [&](int e) {
+          return v->type.arraySize > 0 ? v->glsl + "[" + std::to_string(e) + "]" : v->glsl;
+        };
+        if (folder().paramStrings(v, &strs)) {
+          for (int e = 0; e < n; ++e)
+            out += ind() + lhsAt(e) + " = " + u32(intern(strs[size_t(e)])) + ";\n";
+          continue;
+        }
+        if (folder().paramFloats(v, &floats)) {
+          for (int e = 0; e < n; ++e)
+            out += ind() + lhsAt(e) + " = " + flt(floats[size_t(e)]) + ";\n";
+          continue;
+        }
+      }
       ++indent_;
       out += ind() + "uint " + h + " = tsl_params[tsl_pb + " + u32(uint32_t(i + 1)) + "];\n";
       auto loadInline = [&](int e) {
@@ -528,6 +551,11 @@ class Gen {
   std::string stmt(Stmt* s) {
     bool top = (masks_.empty() || (funcMasked_ && masks_.size() == 1)) && nativeVarying_ == 0 &&
                func_->isShader && func_->usesAnyPoint && varyingStmt(s);
+    // An `if` whose condition is known for this instance: only the branch taken.
+    if (bool c; s->kind == StmtKind::If && folder().truth(s->exprs[0].get(), &c)) {
+      Stmt* taken = c ? s->body[0].get() : s->body.size() > 1 ? s->body[1].get() : nullptr;
+      return taken ? stmt(taken) : "";
+    }
     std::string out = stmtDispatch(s);
     if (top) {
       std::set<VarDecl*> vars;
@@ -963,6 +991,13 @@ class Gen {
   std::string exNatural(Expr* e) {
     switch (e->kind) {
       case ExprKind::Number:
+    // Strings and conditions known for this instance are constants (no per-point work).
+    if (e->kind != ExprKind::String && e->kind != ExprKind::Number) {
+      std::string fs;
+      bool fb;
+      if (e->type.is(TypeKind::String) && folder().str(e, &fs)) return u32(intern(fs));
+      if (e->type.is(TypeKind::Bool) && folder().truth(e, &fb)) return fb ? "true" : "false";
+    }
         return flt(e->number);
       case ExprKind::String:
         return u32(intern(e->text));
@@ -981,6 +1016,8 @@ class Gen {
       case ExprKind::Ternary:
         return "(" + ex(e->args[0].get(), Type(TypeKind::Bool)) + " ? " +
                ex(e->args[1].get(), e->type) + " : " + ex(e->args[2].get(), e->type) + ")";
+        if (bool c; folder().truth(e->args[0].get(), &c))
+          return ex(e->args[c ? 1 : 2].get(), e->type);
       case ExprKind::Index: {
         std::string base = ex(e->args[0].get(), Type());
         return base + "[clamp(int(" + ex(e->args[1].get(), Type(TypeKind::Float)) + "), 0, " +
@@ -1284,25 +1321,19 @@ class Gen {
     if (n == "concat" || n == "format") {
       std::string folded;
       if (foldString(e, &folded)) return u32(intern(folded));
-      d_.warning(e->loc, n + "() of values known only per shader instance: resolved to \"\" "
-                             "until instance specialisation exists");
+      warnUnresolved(e);
       return u32(intern(""));
     }
     if (n == "match") {
       // A regular expression found anywhere in the subject (both known when linking).
-      if (e->args[0]->kind == ExprKind::String && e->args[1]->kind == ExprKind::String) {
-        try {
-          std::regex re(e->args[0]->text, std::regex::extended);
-          return std::regex_search(e->args[1]->text, re) ? "1.0" : "0.0";
-        } catch (std::regex_error&) {
-          d_.error(e->args[0]->loc,
-                   "match(): invalid regular expression \"" + e->args[0]->text + "\"");
-          return "0.0";
-        }
+      std::string pattern, subject;
+      if (folder().str(e->args[0].get(), &pattern) && folder().str(e->args[1].get(), &subject)) {
+        bool found = false;
+        if (!matchSL(pattern, subject, &found))
+          d_.error(e->args[0]->loc, "match(): invalid regular expression \"" + pattern + "\"");
+        return found ? "1.0" : "0.0";
       }
-      d_.warning(e->loc,
-                 "match() of strings known only per shader instance: 0 until instance "
-                 "specialisation exists");
+      warnUnresolved(e);
       return "0.0";
     }
     if (n == "shadername") {
@@ -1394,49 +1425,23 @@ class Gen {
   std::set<std::string> printfSigs_;
   std::set<std::pair<int, bool>> splineHelpers_;
 
-  bool foldString(Expr* e, std::string* out) {
-    std::vector<std::string> parts;
-    for (auto& a : e->args) {
-      if (a->kind == ExprKind::String)
-        parts.push_back(a->text);
-      else if (a->kind == ExprKind::Number)
-        parts.push_back(flt(a->number));
-      else
-        return false;
-    }
-    if (e->text == "concat") {
-      for (auto& p : parts) *out += p;
-      return true;
-    }
-    // format with constant arguments
-    const std::string& f = parts[0];
-    size_t ai = 1;
-    for (size_t i = 0; i < f.size(); ++i) {
-      if (f[i] != '%') {
-        *out += f[i];
-        continue;
-      }
-      size_t j = i + 1;
-      while (j < f.size() && std::string("0123456789.-+ #").find(f[j]) != std::string::npos) ++j;
-      if (j >= f.size()) break;
-      char c = f[j];
-      std::string spec = f.substr(i, j - i);
-      if (c == '%')
-        *out += '%';
-      else if (ai < parts.size()) {
-        char buf[256];
-        if (c == 's')
-          std::snprintf(buf, sizeof buf, (spec + "s").c_str(), parts[ai].c_str());
-        else if (c == 'd' || c == 'i')
-          std::snprintf(buf, sizeof buf, (spec + "d").c_str(), int(std::atof(parts[ai].c_str())));
-        else
-          std::snprintf(buf, sizeof buf, (spec + "g").c_str(), std::atof(parts[ai].c_str()));
-        *out += buf;
-        ++ai;
-      }
-      i = j;
-    }
-    return true;
+  bool foldString(Expr* e, std::string* out) { return folder().str(e, out); }
+  // A string operation that cannot be resolved on the host. Varying operands are the
+  // checker's error; here the operands are uniform but not known when linking: a function
+  // parameter or a variable assigned after its declaration (the instance's parameters fold
+  // when the group is specialised, so the standalone kernel says nothing about them).
+  void warnUnresolved(Expr* e) {
+    std::string dummy;
+    bool fb;
+    bool wouldFold =
+        e->type.is(TypeKind::String) ? folder(true).str(e, &dummy) : folder(true).truth(e, &fb);
+    if (wouldFold && !(cur_ && cur_->values)) return;
+    d_.warning(e->loc, e->text +
+                           "() of a value that is not known when the shading group is "
+                           "linked (a function parameter, or a variable assigned after its "
+                           "declaration): it gives " +
+                           (e->type.is(TypeKind::String) ? "\"\"" : "0") +
+                           "; strings are resolved on the host per shader instance");
   }
 
   std::string noiseCall(Expr* e) {

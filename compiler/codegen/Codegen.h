@@ -17,6 +17,9 @@ struct GroupMember {
   Module* module = nullptr;       // checked with SemaOptions{prefix}
   std::vector<ParamInfo> params;  // with value offsets (layoutParams)
   Diagnostics* diags = nullptr;   // messages about this shader (its source files)
+  // Instance specialisation (GroupDesc::surfaceValues ...): specialised parameters are
+  // compile-time constants (compiler/link/Fold.h). Null: they are read from the block.
+  const InstanceValues* values = nullptr;
 };
 
 struct GroupInput {

@@ -182,6 +182,11 @@ class Checker {
   int illuminanceDepth_ = 0;
   int illuminateDepth_ = 0;
   int varyingDepth_ = 0;  // inside varying conditionals/loops
+  // String locals not declared varying, with the varying depth of their declaration: they are
+  // uniform until they take a varying value or are assigned under varying control flow
+  // inside their scope (checkAssign), so string operations on them are not refused for
+  // nothing (a string that truly varies per point is the error).
+  std::map<const VarDecl*, int> stringDeclDepth_;
   int nextId_ = 0;
   std::vector<ParamInfo> params_;
 
@@ -481,6 +486,10 @@ class Checker {
     v->owner = func_;
     v->role = VarRole::Local;
     v->varying = !v->declUniform;
+    if (v->type.kind == TypeKind::String && !v->declVarying) {
+      v->varying = false;
+      stringDeclDepth_[v] = varyingDepth_;
+    }
     v->glsl = uniqueName(v->name);
     v->moduleScope = func_->isShader;
     if (scope_->vars.count(v->name) && scope_->vars[v->name]->role == VarRole::Local)
@@ -492,6 +501,7 @@ class Checker {
       }
       checkExpr(v->init.get(), el);
       assignConvert(v->init.get(), v->type, v->name);
+      if (v->init->varying && stringDeclDepth_.count(v)) v->varying = true;
       if (!v->varying && v->init->varying)
         d_.error(v->init->loc,
                  "cannot initialise uniform variable '" + v->name + "' with a varying value");
@@ -499,6 +509,7 @@ class Checker {
     for (auto& e : v->arrayInit) {
       checkExpr(e.get(), el);
       assignConvert(e.get(), el, v->name);
+      if (e->varying && stringDeclDepth_.count(v)) v->varying = true;
     }
     if (v->hasArrayInit && !v->type.isArray())
       d_.error(v->loc, "array initializer for '" + v->name + "', which is not an array");
@@ -1132,6 +1143,12 @@ class Checker {
                              typeName(l->type) + " '" + exprToSL(l) + "'");
     }
     VarDecl* v = nullptr;
+    if (isLvalue(l, &v) && v) {
+      auto it = stringDeclDepth_.find(v);
+      if (it != stringDeclDepth_.end() && !v->declUniform &&
+          (r->varying || varyingDepth_ > it->second))
+        v->varying = true;
+    }
     // Formals take the class of their argument: only an explicit `uniform` formal is checked.
     if (isLvalue(l, &v) && v && !v->varying && r->varying && illuminanceDepth_ == 0 &&
         (v->role != VarRole::Formal || v->declUniform))

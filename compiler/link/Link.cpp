@@ -14,6 +14,7 @@
 #include "compiler/frontend/Lexer.h"
 #include "compiler/frontend/Parser.h"
 #include "compiler/frontend/Sema.h"
+#include "compiler/link/Fold.h"
 #include "compiler/preprocess/Preprocessor.h"
 #include "compiler/spirv/GlslToSpirv.h"
 #include "tessera/sl/Shader.h"
@@ -88,6 +89,7 @@ std::unique_ptr<Analysed> analyse(const std::string& text, const std::string& na
   check(a->module, *a->diags, so, &a->params);
   a->ok = !a->diags->hasErrors() && (a->module.shader || !requireShader);
   // Syntax errors are found before semantic ones; report them all in source order.
+  if (a->module.shader) markSpecialisedParams(a->module, a->params);
   std::stable_sort(a->diags->list().begin(), a->diags->list().end(),
                    [&](const Diagnostic& x, const Diagnostic& y) {
                      int fx = a->files.fileIndexIfKnown(x.file),
@@ -141,7 +143,8 @@ std::string link(const GroupDesc& group, const std::function<uint32_t(const std:
   GroupInput in;
   in.intern = intern;
   bool ok = true;
-  auto make = [&](const CompiledShader* s, const std::string& prefix) -> GroupMember* {
+  auto make = [&](const CompiledShader* s, const std::string& prefix,
+                  const std::optional<InstanceValues>* values) -> GroupMember* {
     if (!s) return nullptr;
     auto a = analyse(s->preprocessedSource, s->sourcePath.empty() ? s->name : s->sourcePath, prefix,
                      true);
@@ -160,11 +163,13 @@ std::string link(const GroupDesc& group, const std::function<uint32_t(const std:
     members.push_back(std::move(m));
     return members.back().get();
   };
-  in.displacement = make(group.displacement, "d_");
-  in.surface = make(group.surface, "s_");
-  in.atmosphere = make(group.atmosphere, "a_");
+    if (values && values->has_value()) m->values = &**values;
+  in.displacement = make(group.displacement, "d_", &group.displacementValues);
+  in.surface = make(group.surface, "s_", &group.surfaceValues);
+  in.atmosphere = make(group.atmosphere, "a_", &group.atmosphereValues);
   for (size_t i = 0; i < group.lights.size(); ++i) {
-    GroupMember* m = make(group.lights[i], "l" + std::to_string(i) + "_");
+    GroupMember* m = make(group.lights[i], "l" + std::to_string(i) + "_",
+                          i < group.lightValues.size() ? &group.lightValues[i] : nullptr);
     if (m) in.lights.push_back(m);
   }
   if (!ok) return "";
@@ -239,7 +244,9 @@ std::string dumpGlsl(const std::string& name, const std::string& glsl) {
 }
 
 const char kMagic[] = "TSO1";
-const uint32_t kVersion = 1;
+// 2: ParamInfo::specialised (flag 8). Version 1 files are read and the flag recomputed from
+// their preprocessed source.
+const uint32_t kVersion = 2;
 
 }  // namespace
 
@@ -531,7 +538,8 @@ bool writeCompiledShader(const CompiledShader& s, const std::string& path, std::
   for (const ParamInfo& p : s.params) {
     putStr(o, p.name);
     put32(o, uint32_t(p.type));
-    put32(o, (p.varying ? 1u : 0u) | (p.output ? 2u : 0u) | (p.defaultIsConstant ? 4u : 0u));
+    put32(o, (p.varying ? 1u : 0u) | (p.output ? 2u : 0u) | (p.defaultIsConstant ? 4u : 0u) |
+                 (p.specialised ? 8u : 0u));
     put32(o, uint32_t(p.arraySize));
     put32(o, p.valueOffset);
     put32(o, p.words);
@@ -590,7 +598,8 @@ std::unique_ptr<CompiledShader> readCompiledShader(const std::string& path, std:
   }
   Reader r{d};
   r.p = 4;
-  if (r.u32() != kVersion) {
+  uint32_t version = r.u32();
+  if (version != kVersion && version != 1) {
     if (error) *error = path + ": compiled by another version of tslc; recompile the shader";
     return nullptr;
   }
@@ -625,6 +634,7 @@ std::unique_ptr<CompiledShader> readCompiledShader(const std::string& path, std:
     std::memcpy(s->spirv.data(), d.data() + r.p, size_t(nw) * 4);
     r.p += size_t(nw) * 4;
   } else {
+    p.specialised = fl & 8;
     r.bad = true;
   }
   uint32_t nl = r.u32();
@@ -642,3 +652,14 @@ std::unique_ptr<CompiledShader> readCompiledShader(const std::string& path, std:
 }
 
 }  // namespace tessera::sl
+  if (version == 1) {
+    // Written before ParamInfo::specialised existed: recomputed from the source it keeps.
+    auto a =
+        analyse(s->preprocessedSource, s->sourcePath.empty() ? s->name : s->sourcePath, "s_", true);
+    if (!a->ok || a->params.size() != s->params.size()) {
+      if (error) *error = path + ": compiled by an older tslc and not readable now; recompile it";
+      return nullptr;
+    }
+    for (size_t i = 0; i < s->params.size(); ++i)
+      s->params[i].specialised = a->params[i].specialised;
+  }

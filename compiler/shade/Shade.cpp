@@ -198,6 +198,20 @@ bool addParamBlock(const CompiledShader& s, const std::vector<ParamValue>& given
   return true;
 }
 
+// The values given to the shader's specialised parameters (string operations fold on them).
+sl::InstanceValues instanceValues(const CompiledShader& s, const std::vector<ParamValue>& given) {
+  sl::InstanceValues v;
+  for (const sl::ParamInfo& p : s.params) {
+    if (!p.specialised) continue;
+    for (const ParamValue& g : given) {
+      if (g.name != p.name) continue;
+      if (p.type == BaseType::String && !g.strings.empty()) v.strings[p.name] = g.strings;
+      if (p.type == BaseType::Float && !g.floats.empty()) v.floats[p.name] = g.floats;
+    }
+  }
+  return v;
+}
+
 void putMatrix(std::vector<float>& m, const float (&cols)[16]) {
   m.insert(m.end(), cols, cols + 16);
 }
@@ -341,6 +355,12 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
 
   // ----- matrices and spaces -----
   const float n = 0.01f, f = 10000.0f, a = f / (f - n), b = -f * n / (f - n);
+  // Each shader is its own instance: specialised on the values given to it.
+  if (group.surface) group.surfaceValues = instanceValues(*main, o.shader.params);
+  if (group.displacement) group.displacementValues = instanceValues(*main, o.shader.params);
+  if (group.atmosphere) group.atmosphereValues = instanceValues(*main, o.shader.params);
+  for (size_t i = 0; i < group.lights.size(); ++i)
+    group.lightValues.push_back(instanceValues(*group.lights[i], lightRefs[i]->params));
   const float W = float(o.width), H = float(o.height);
   std::vector<float> matrices;
   const float identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};

@@ -70,6 +70,8 @@ struct Group {
   const sl::CompiledShader* atmosphere = nullptr;
   std::shared_ptr<vk::Pipeline> pipeline;
   bool failed = false;
+  // The instances' values of the specialised parameters (sl::ParamInfo::specialised).
+  std::optional<sl::InstanceValues> displacementValues, surfaceValues, atmosphereValues;
 };
 
 struct PrimRecord {
@@ -129,6 +131,45 @@ struct Renderer::Frame {
   // instance's value; varying ones get a point-block row (allocated in *rows / *bindings).
   uint32_t paramBlock(const sl::CompiledShader& cs, const state::ShaderInstance* inst,
                       const geom::Primitive* prim, std::map<std::string, uint32_t>* rowOf,
+  // The values instance `inst` on `prim` gives the specialised parameters of `cs` (string
+  // operations fold on them: the group is linked per distinct set), with the same precedence
+  // as paramBlock(): a constant primitive variable, then the instance's list, else the
+  // default. None when a specialised float is bound to a per-point primitive variable: then
+  // the kernel reads the parameters from the block, unspecialised.
+  static std::optional<sl::InstanceValues> instanceValues(const sl::CompiledShader& cs,
+                                                          const state::ShaderInstance* inst,
+                                                          const geom::Primitive* prim) {
+    sl::InstanceValues v;
+    for (const sl::ParamInfo& p : cs.params) {
+      if (!p.specialised) continue;
+      const geom::PrimVar* pv = prim && !isGlobalName(p.name) ? prim->primvar(p.name) : nullptr;
+      if (pv && p.type == sl::BaseType::String && !pv->strings.empty()) {
+        v.strings[p.name] = pv->strings;
+        continue;
+      }
+      if (pv && p.type == sl::BaseType::Float && pv->strings.empty() &&
+          uint32_t(pv->components) == uint32_t(std::max(1, p.arraySize))) {
+        bool perPoint = pv->interp == geom::Interp::Varying || pv->interp == geom::Interp::Vertex ||
+                        (pv->interp == geom::Interp::Uniform && prim->numFaces > 1);
+        if (perPoint) return std::nullopt;
+        v.floats[p.name] = pv->values;
+        continue;
+      }
+      if (!inst) continue;
+      for (const rib::Param& q : inst->params) {
+        if (q.name != p.name) continue;
+        if (p.type == sl::BaseType::String && !q.strings.empty()) v.strings[p.name] = q.strings;
+        if (p.type == sl::BaseType::Float) {
+          std::vector<float> f = q.floats;
+          if (f.empty())
+            for (int x : q.ints) f.push_back(float(x));
+          if (!f.empty()) v.floats[p.name] = f;
+        }
+      }
+    }
+    return v;
+  }
+
                       std::vector<geom::RowBinding>* bindings, uint32_t* numRows) {
     uint32_t base = uint32_t(params.w.size());
     uint32_t words = std::max<uint32_t>(cs.paramBlockWords, 1 + uint32_t(cs.params.size()));
@@ -261,6 +302,8 @@ void Renderer::renderWorld(const state::World& world) {
   std::set<const state::ShaderInstance*> reported;
   auto resolve = [&](const std::shared_ptr<const state::ShaderInstance>& inst,
                      sl::ShaderKind want) -> const sl::CompiledShader* {
+  // One light type per shader and distinct values of its specialised parameters.
+  std::vector<std::optional<sl::InstanceValues>> lightTypeValues;
     if (!inst) return nullptr;
     auto it = resolved.find(inst.get());
     if (it != resolved.end()) return it->second;
@@ -281,9 +324,14 @@ void Renderer::renderWorld(const state::World& world) {
     const state::Light& l = world.lights[i];
     const sl::CompiledShader* s = resolve(l.shader, sl::ShaderKind::Light);
     if (!s) continue;
-    uint32_t type =
-        uint32_t(std::find(lightTypes.begin(), lightTypes.end(), s) - lightTypes.begin());
-    if (type == lightTypes.size()) lightTypes.push_back(s);
+    std::optional<sl::InstanceValues> values = Frame::instanceValues(*s, l.shader.get(), nullptr);
+    uint32_t type = 0;
+    while (type < lightTypes.size() && !(lightTypes[type] == s && lightTypeValues[type] == values))
+      ++type;
+    if (type == lightTypes.size()) {
+      lightTypes.push_back(s);
+      lightTypeValues.push_back(values);
+    }
     std::map<std::string, uint32_t> noRows;
     std::vector<geom::RowBinding> noBindings;
     uint32_t rows = 0;
@@ -314,7 +362,7 @@ void Renderer::renderWorld(const state::World& world) {
   const sl::CompiledShader* defaultSurface = library_.defaultSurface(dirs);
   if (!defaultSurface) throw vk::Error("the default surface shader could not be built");
   std::vector<Group> groups;
-  std::map<std::tuple<const void*, const void*, const void*>, int> groupOf;
+  std::map<std::tuple<const void*, const void*, const void*, std::string>, int> groupOf;
   std::vector<PrimRecord> prims;
   for (const state::GeometryItem& item : world.geometry) {
     std::vector<geom::Primitive> built;
@@ -337,9 +385,6 @@ void Renderer::renderWorld(const state::World& world) {
     if (!surf) surf = defaultSurface;
     const sl::CompiledShader* disp = resolve(a.displacement, sl::ShaderKind::Displacement);
     const sl::CompiledShader* atm = resolve(a.atmosphere, sl::ShaderKind::Volume);
-    auto key = std::make_tuple((const void*)disp, (const void*)surf, (const void*)atm);
-    auto [git, inserted] = groupOf.emplace(key, int(groups.size()));
-    if (inserted) groups.push_back({disp, surf, atm, nullptr, false});
     std::vector<uint32_t> on;
     for (size_t i = 0; i < a.lightsOn.size() && i < lightSlot.size(); ++i)
       if (a.lightsOn[i] && lightSlot[i] >= 0) on.push_back(uint32_t(lightSlot[i]));
@@ -349,6 +394,22 @@ void Renderer::renderWorld(const state::World& world) {
       r.id = uint32_t(prims.size());
       r.objectMatrix = fr.addMatrix(item.objectToCamera);
       r.lightList = fr.lightListOf(on);
+      // The group: the shaders and their instances' specialised values on this primitive.
+      Group g;
+      g.displacement = disp;
+      g.surface = surf;
+      g.atmosphere = atm;
+      g.surfaceValues = Frame::instanceValues(*surf, a.surface.get(), &p);
+      if (disp) g.displacementValues = Frame::instanceValues(*disp, a.displacement.get(), &p);
+      if (atm) g.atmosphereValues = Frame::instanceValues(*atm, a.atmosphere.get(), &p);
+      auto keyOf = [](const std::optional<sl::InstanceValues>& v) {
+        return v ? "{" + v->key() + "}" : std::string("-");
+      };
+      auto key = std::make_tuple(
+          (const void*)disp, (const void*)surf, (const void*)atm,
+          keyOf(g.displacementValues) + keyOf(g.surfaceValues) + keyOf(g.atmosphereValues));
+      auto [git, inserted] = groupOf.emplace(key, int(groups.size()));
+      if (inserted) groups.push_back(std::move(g));
       r.flags = (p.flipNormals ? TSL_GRID_FLIP_NORMALS : 0u) |
                 (a.sides == 2 ? TSL_GRID_TWO_SIDED : 0u) | (p.hasN ? TSL_GRID_HAS_N : 0u);
       std::map<std::string, uint32_t> rowOf;
@@ -413,6 +474,10 @@ void Renderer::renderWorld(const state::World& world) {
         std::fwrite(src.data(), 1, src.size(), f);
         std::fclose(f);
       }
+    desc.displacementValues = g.displacementValues;
+    desc.surfaceValues = g.surfaceValues;
+    desc.atmosphereValues = g.atmosphereValues;
+    desc.lightValues = lightTypeValues;
     }
     std::vector<uint32_t> spirv = sl::linkGroupSpirv(desc, internFn, &error);
     if (spirv.empty()) {

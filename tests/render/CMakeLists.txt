@@ -11,6 +11,18 @@ include(GoogleTest)
 gtest_discover_tests(tessera_render_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "TESSERA_VALIDATION=1" TIMEOUT 600)
 
+# Shading groups specialised on the instances' string values (issue 3).
+add_executable(tessera_render_string_tests StringSpecialisationRenderTest.cpp)
+target_link_libraries(tessera_render_string_tests PRIVATE tessera_runtime tessera_vk_testing
+                      GTest::gtest_main)
+target_compile_definitions(tessera_render_string_tests PRIVATE
+  TESSERA_TEST_SHADER_DIR="${CMAKE_BINARY_DIR}/shaders")
+if(TARGET tessera_shaders)
+  add_dependencies(tessera_render_string_tests tessera_shaders)
+endif()
+gtest_discover_tests(tessera_render_string_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "TESSERA_VALIDATION=1" TIMEOUT 600)
+
 # The CLI on a malformed file: "file:line: error: ..." and a failing exit status.
 add_test(NAME tessera_cli.bad_rib_exit_status COMMAND tessera ${CMAKE_CURRENT_SOURCE_DIR}/bad.rib)
 set_tests_properties(tessera_cli.bad_rib_exit_status PROPERTIES WILL_FAIL TRUE)

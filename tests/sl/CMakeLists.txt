@@ -15,4 +15,10 @@ if(TARGET tessera_vk_testing)
   target_compile_definitions(tessera_sl_gpu_tests PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(tessera_sl_gpu_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "sl."
                        PROPERTIES ENVIRONMENT "TESSERA_VALIDATION=1")
+  # Instance specialisation on string values, through tessera_shade.
+  add_executable(tessera_sl_strings_tests StringSpecialisationTest.cpp)
+  target_link_libraries(tessera_sl_strings_tests PRIVATE tessera_shade tessera_vk_testing
+                        GTest::gtest_main)
+  gtest_discover_tests(tessera_sl_strings_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "sl."
+                       PROPERTIES ENVIRONMENT "TESSERA_VALIDATION=1")
 endif()

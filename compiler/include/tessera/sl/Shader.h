@@ -6,9 +6,12 @@
 // owner may extend it but must not change existing members.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +39,39 @@ struct ParamInfo {
   std::vector<float> defaultFloats;
   std::vector<std::string> defaultStrings;
   std::string defaultText;
+  // --- extensions (compiler owner) ---
+  // A uniform string parameter that reaches a string operation of the shader body (concat,
+  // format, match, == / != of strings, directly or through shader locals), or a uniform float
+  // formatted by format(): linkGroup makes it a compile-time constant of the kernel when the
+  // group is given the instance's values (GroupDesc::surfaceValues ...). A string that is only
+  // passed on (texture, space or printf argument) is not specialised: it stays an interned id.
+  bool specialised = false;
+};
+
+// The values a shader instance gives its specialised parameters (ParamInfo::specialised), by
+// parameter name (strings: every element; floats: every element). A specialised parameter
+// missing here takes its default, folded when it is constant.
+struct InstanceValues {
+  std::map<std::string, std::vector<std::string>> strings;
+  std::map<std::string, std::vector<float>> floats;
+  // A text that differs exactly when the values differ (group cache keys).
+  std::string key() const {
+    std::string k;
+    for (const auto& [n, v] : strings) {
+      k += "s" + std::to_string(n.size()) + ":" + n + "=";
+      for (const std::string& x : v) k += std::to_string(x.size()) + ":" + x;
+      k += ";";
+    }
+    for (const auto& [n, v] : floats) {
+      k += "f" + std::to_string(n.size()) + ":" + n + "=";
+      for (float x : v) k += std::to_string(std::bit_cast<uint32_t>(x)) + ",";
+      k += ";";
+    }
+    return k;
+  }
+  bool operator==(const InstanceValues& o) const {
+    return strings == o.strings && floats == o.floats;
+  }
 };
 
 // Header word of a parameter the instance does not set: the generated code computes the
@@ -112,6 +148,15 @@ struct GroupDesc {
 };
 
 // Returns the GLSL source of one compute kernel (local size TSL_MAX_GRID_POINTS, buffers and
+  // --- extensions (compiler owner) ---
+  // Instance specialisation. Set: the member's specialised parameters (ParamInfo::specialised)
+  // are compile-time constants of the kernel (concat/format/match and string comparisons fold,
+  // an `if` on a folded condition keeps only the taken branch) and the kernel ignores their
+  // parameter-block words. Unset: they are read from the parameter block (string comparisons
+  // on interned ids; concat/format/match of them give "" / 0). lightValues[i] goes with
+  // lights[i] (may be shorter than lights).
+  std::optional<InstanceValues> displacementValues, surfaceValues, atmosphereValues;
+  std::vector<std::optional<InstanceValues>> lightValues;
 // push constants of kernels/include/tessera/shading_abi.h) that shades every grid of a batch:
 // displacement, then surface (whose illuminance loops call the lights), then atmosphere,
 // writing P, N, Ci, Oi back to the point blocks. `intern` maps a string to its frame-wide id.

@@ -1,0 +1,135 @@
+// Instance specialisation through the renderer: primitives whose shader instances differ only
+// in a string parameter that a string operation reads get their own shading groups (kernels
+// with the value folded), and so do light instances of one light shader.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "runtime/render/Renderer.h"
+#include "runtime/state/GraphicsState.h"
+#include "runtime/vk/testing/GpuTest.h"
+#include "tessera/rib/Reader.h"
+
+namespace tessera {
+namespace {
+
+using vk::testing::GpuTest;
+
+struct Rendered {
+  hider::Image image;
+  render::FrameStats stats;
+  float at(int x, int y, int c) const { return image.rgba[size_t(y * image.width + x) * 4 + c]; }
+};
+
+class StringRender : public GpuTest {
+ protected:
+  void SetUp() override {
+    GpuTest::SetUp();
+    dir_ = std::filesystem::temp_directory_path() / "tessera_string_render_test";
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::filesystem::remove_all(dir_);
+    GpuTest::TearDown();
+  }
+  void writeShader(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / (name + ".sl")) << text;
+  }
+  Rendered render(const std::string& rib) {
+    Rendered out;
+    render::RenderOptions ro;
+    ro.writeDisplays = false;
+    ro.standardShaderDirs = {TESSERA_TEST_SHADER_DIR};
+    ro.shaderDirs = {dir_.string()};
+    auto sink = [&](const rib::Diagnostic& d) { ADD_FAILURE() << rib::formatDiagnostic(d); };
+    render::Renderer renderer(vk::testing::gpuContext(), ro, sink);
+    state::GraphicsState gs(&renderer, sink);
+    rib::Reader reader(gs);
+    reader.setDiagnosticHandler(sink);
+    reader.readString(rib, "strings.rib");
+    EXPECT_EQ(renderer.frames(), 1u);
+    EXPECT_EQ(renderer.errorCount(), 0u);
+    out.image = renderer.lastImage();
+    out.stats = renderer.lastStats();
+    return out;
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(StringRender, InstancesDifferingInAStringParameterRenderTheirOwnColours) {
+  writeShader("pick", R"(surface pick(string which = "red"; string unused = "") {
+    if (which == "red") Ci = color(1, 0, 0);
+    else if (concat(which, "!") == "green!") Ci = color(0, 1, 0);
+    else Ci = color(0, 0, 1);
+    Oi = 1;
+  })");
+  // Orthographic 64 x 32: the left half [-2,0] x [-1,1], the right half [0,2] x [-1,1].
+  Rendered r = render(R"(
+    Format 64 32 1
+    Projection "orthographic"
+    ScreenWindow -2 2 -1 1
+    PixelSamples 2 2
+    PixelFilter "box" 1 1
+    WorldBegin
+      Translate 0 0 5
+      AttributeBegin
+        Surface "pick" "string which" ["red"]
+        Polygon "P" [-2 -1 0  0 -1 0  0 1 0  -2 1 0]
+      AttributeEnd
+      AttributeBegin
+        Surface "pick" "string which" ["green"]
+        Polygon "P" [0 -1 0  2 -1 0  2 1 0  0 1 0]
+      AttributeEnd
+      AttributeBegin
+        Surface "pick" "string which" ["red"] "string unused" ["other"]
+        Polygon "P" [-2 -1 -1  -1.5 -1 -1  -1.5 -0.5 -1  -2 -0.5 -1]
+      AttributeEnd
+    WorldEnd)");
+  ASSERT_EQ(r.image.width, 64);
+  for (int y = 2; y < 30; ++y) {
+    for (int x = 2; x < 30; ++x) {
+      EXPECT_EQ(r.at(x, y, 0), 1.0f) << x << "," << y;
+      EXPECT_EQ(r.at(x, y, 1), 0.0f) << x << "," << y;
+    }
+    for (int x = 34; x < 62; ++x) {
+      EXPECT_EQ(r.at(x, y, 0), 0.0f) << x << "," << y;
+      EXPECT_EQ(r.at(x, y, 1), 1.0f) << x << "," << y;
+      EXPECT_EQ(r.at(x, y, 2), 0.0f) << x << "," << y;
+    }
+  }
+  // "red" and "green" are two kernels; the third instance differs only in a string that no
+  // string operation reads, so it shares the "red" one.
+  EXPECT_EQ(r.stats.groups, 2u);
+}
+
+TEST_F(StringRender, LightInstancesDifferingInAStringParameterAreSeparateLightTypes) {
+  writeShader("modelight", R"(light modelight(string mode = "red"; float intensity = 1) {
+    Cl = intensity * ((mode == "red") ? color(1, 0, 0) : color(0, 0, 1));
+  })");
+  writeShader("ambientonly", R"(surface ambientonly() { Ci = ambient(); Oi = 1; })");
+  Rendered r = render(R"(
+    Format 16 16 1
+    Projection "orthographic"
+    ScreenWindow -1 1 -1 1
+    PixelSamples 2 2
+    PixelFilter "box" 1 1
+    WorldBegin
+      LightSource "modelight" 1 "string mode" ["red"] "intensity" [0.5]
+      LightSource "modelight" 2 "string mode" ["blue"] "intensity" [0.25]
+      LightSource "modelight" 3 "string mode" ["red"] "intensity" [0.125]
+      Surface "ambientonly"
+      Translate 0 0 5
+      Polygon "P" [-1 -1 0  1 -1 0  1 1 0  -1 1 0]
+    WorldEnd)");
+  ASSERT_EQ(r.image.width, 16);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      EXPECT_FLOAT_EQ(r.at(x, y, 0), 0.625f) << x << "," << y;
+      EXPECT_FLOAT_EQ(r.at(x, y, 1), 0.0f) << x << "," << y;
+      EXPECT_FLOAT_EQ(r.at(x, y, 2), 0.25f) << x << "," << y;
+    }
+}
+
+}  // namespace
+}  // namespace tessera
