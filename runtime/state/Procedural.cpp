@@ -446,7 +446,15 @@ void GraphicsState::expandProcedural(const rib::Request& r) {
       std::string params = sa[1];  // ConvertParameters may modify its argument
       void* data = m->convert(params.data());
       {
-        rib::ScopedRiContext context(scope, &rt.decls);
+        // The module's RI errors are reported at the Procedural, through the ErrorHandler.
+        auto onError = [&](int, int severity, const std::string& message) {
+          rib::Severity sev = severity <= 0   ? rib::Severity::Info
+                              : severity == 1 ? rib::Severity::Warning
+                              : severity == 2 ? rib::Severity::Error
+                                              : rib::Severity::Severe;
+          diagnose({sev, r.loc, what + " \"" + sa[0] + "\": " + message});
+        };
+        rib::ScopedRiContext context(scope, &rt.decls, onError);
         m->subdivide(data, detail);
       }
       m->free(data);

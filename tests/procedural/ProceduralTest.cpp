@@ -306,6 +306,19 @@ TEST(DynamicLoad, ModuleEmitsANestedProcedural) {
   EXPECT_NEAR(origin(s.geometry()[1]).x, 0.5, 1e-6);
 }
 
+TEST(DynamicLoad, RiErrorsOfTheModuleNameTheProcedural) {
+  Scene s(
+      "Procedural \"DynamicLoad\" [\"tessera_test_sphere_module\" \"0.25 0 0 bad-token\"] "
+      "[-1 1 -1 1 -1 1]");
+  ASSERT_EQ(s.errors.size(), 1u);
+  EXPECT_NE(s.errorText().find("scene.rib:2: error: Procedural \"DynamicLoad\" "
+                               "\"tessera_test_sphere_module\": Attribute: "),
+            std::string::npos)
+      << s.errorText();
+  EXPECT_NE(s.errorText().find("undeclared_token"), std::string::npos) << s.errorText();
+  EXPECT_EQ(s.geometry().size(), 1u);  // the rest of Subdivide still ran
+}
+
 TEST(DynamicLoad, MissingModuleIsReportedAndTheRenderGoesOn) {
   Scene s(
       "Procedural \"DynamicLoad\" [\"no_such_module\" \"\"] [-1 1 -1 1 -1 1]\n"

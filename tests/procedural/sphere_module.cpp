@@ -1,7 +1,8 @@
 // A DynamicLoad procedural for the tests (PRMan's entry points). Arguments: "radius x y
 // [archive]". Subdivide makes, through the RI C API, a sphere of that radius at (x, y, 0)
 // carrying the detail it was given (Attribute "user" "float detail"); with an archive name it
-// also emits a nested RiProcedural(DelayedReadArchive) of it, at the same place.
+// also emits a nested RiProcedural(DelayedReadArchive) of it, at the same place ("bad-token":
+// an RiAttribute with an undeclared token instead).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -31,9 +32,11 @@ __attribute__((visibility("default"))) RtVoid Subdivide(RtPointer data, RtFloat 
   RiAttributeBegin();
   RtFloat d = detail;
   RiAttribute(const_cast<char*>("user"), const_cast<char*>("uniform float detail"), &d, RI_NULL);
+  if (a->archive == "bad-token")  // an RI error inside Subdivide
+    RiAttribute(const_cast<char*>("user"), const_cast<char*>("undeclared_token"), &d, RI_NULL);
   RiTranslate(a->x, a->y, 0);
   RiSphere(a->radius, -a->radius, a->radius, 360, RI_NULL);
-  if (!a->archive.empty()) {
+  if (!a->archive.empty() && a->archive != "bad-token") {
     // PRMan's convention: a malloc'ed array of string pointers, freed by RiProcFree.
     char** s = static_cast<char**>(std::malloc(sizeof(char*)));
     s[0] = const_cast<char*>(a->archive.c_str());

@@ -206,6 +206,7 @@ struct Context {
   RequestHandler* out = nullptr;
   bool writesRib = false;
   DeclarationTable decls;
+  RiErrorSink errorSink;  // a ScopedRiContext's, instead of the RiErrorHandler
   std::vector<std::pair<int, int>> steps{{3, 3}};
   int nextLight = 1, nextObject = 1, seq = 0;
 };
@@ -221,6 +222,10 @@ DeclarationTable gPreDecls;  // RiDeclare before RiBegin: copied into new contex
 
 void riError(RtInt code, RtInt severity, const std::string& msg) {
   RiLastError = code;
+  if (gCurrent && gCurrent->errorSink) {
+    gCurrent->errorSink(code, severity, msg);
+    return;
+  }
   std::string m = msg;
   gErrorHandler(code, severity, m.data());
 }
@@ -412,11 +417,13 @@ void setRenderHandlerFactory(RenderHandlerFactory f) {
   gFactory = std::move(f);
 }
 
-ScopedRiContext::ScopedRiContext(RequestHandler& handler, const DeclarationTable* decls)
+ScopedRiContext::ScopedRiContext(RequestHandler& handler, const DeclarationTable* decls,
+                                 RiErrorSink onError)
     : previous_(gCurrent) {
   auto* c = new Context;
   c->decls = decls ? *decls : gPreDecls;
   c->out = &handler;
+  c->errorSink = std::move(onError);
   context_ = c;
   gCurrent = c;
 }

@@ -19,6 +19,7 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "tessera/rib/Request.h"
 
@@ -33,11 +34,15 @@ class DeclarationTable;
 // While one exists, Ri* calls go to `handler`: the renderer wraps the call of a DynamicLoad
 // procedural's Subdivide (or any plug-in code that uses ri.h) in one, so the plug-in's
 // RiSphere(...) lands in the graphics state that is reading the scene. `decls` (optional)
-// seeds the context's declarations, e.g. with the reader's. Nests; restores the previous
-// context when destroyed.
+// seeds the context's declarations, e.g. with the reader's. `onError` (optional) receives the
+// context's RI errors (code, severity RIE_INFO..RIE_SEVERE, message) instead of the
+// RiErrorHandler, so the renderer can report them where the plug-in was called. Nests;
+// restores the previous context when destroyed.
+using RiErrorSink = std::function<void(int code, int severity, const std::string& message)>;
 class __attribute__((visibility("default"))) ScopedRiContext {
  public:
-  explicit ScopedRiContext(RequestHandler& handler, const DeclarationTable* decls = nullptr);
+  explicit ScopedRiContext(RequestHandler& handler, const DeclarationTable* decls = nullptr,
+                           RiErrorSink onError = {});
   ~ScopedRiContext();
   ScopedRiContext(const ScopedRiContext&) = delete;
   ScopedRiContext& operator=(const ScopedRiContext&) = delete;
