@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "Prelude.h"
+#include "Queries.h"
 #include "compiler/frontend/Builtins.h"
 #include "compiler/frontend/Sema.h"
 #include "tessera/embedded.h"
@@ -147,6 +148,7 @@ class Gen {
     for (auto& s : moduleVars_) header += s;
     std::string helpers = helperFunctions();
     std::string prelude = preludeFor(helpers + all + header);
+    if (g_.queries) *g_.queries = queries_.queries();
     return header + prelude + helpers + all;
   }
 
@@ -1302,7 +1304,7 @@ class Gen {
       return e->type.is(TypeKind::Float) ? "0.0" : "vec3(0.0)";
     }
     if (n == "shadow") return "0.0";
-    if (n == "textureinfo") return "0.0";
+    if (QueryFunction qf; queryFunctionOf(n, &qf)) return hostQuery(e, qf);
     if (n == "printf") {
       // A record in the messages buffer (shading_abi.h); the host formats it.
       std::string sig, args = A(0, Type(TypeKind::String));
@@ -1372,16 +1374,44 @@ class Gen {
       }
       return s;
     }
-    if (n == "incident" || n == "opposite" || n == "attribute" || n == "option") return "0.0";
-    if (n == "rendererinfo") {
-      Expr* out = e->args[1].get();
-      if (e->args[0]->kind == ExprKind::String && e->args[0]->text == "renderer" &&
-          out->type.is(TypeKind::String))
-        return "(" + ex(out, Type()) + " = " + u32(intern("Tessera")) + ", 1.0)";
-      return "0.0";
-    }
+    if (n == "incident" || n == "opposite") return "0.0";
     (void)o;
     return "0.0";
+  }
+  // attribute(), option(), rendererinfo(), textureinfo(): answered by the host per primitive
+  // and frame; the name is a literal (or folds to one) or a uniform string parameter.
+  QueryCollector queries_;
+  std::string hostQuery(Expr* e, QueryFunction f) {
+    HostQuery q;
+    q.function = f;
+    Expr* name = e->args[0].get();
+    Expr* out = e->args.back().get();
+    if (e->args.size() != (f == QueryFunction::TextureInfo ? 3u : 2u) ||
+        !queryType(out->type, &q.type, &q.arraySize))
+      return "0.0";
+    if (f == QueryFunction::TextureInfo) {
+      if (e->args[1]->kind != ExprKind::String) {
+        d_.warning(e->args[1]->loc, "textureinfo() needs a literal field name: it returns 0");
+        return "0.0";
+      }
+      q.dataName = e->args[1]->text;
+    }
+    VarDecl* v = name->kind == ExprKind::Ident ? name->var : nullptr;
+    if (name->kind == ExprKind::String) {
+      q.name = name->text;
+    } else if (name->kind == ExprKind::Call && (name->text == "concat" || name->text == "format") &&
+               foldString(name, &q.name)) {
+    } else if (v && v->role == VarRole::ShaderParam && !v->varying && v->paramIndex >= 0 &&
+               v->type.is(TypeKind::String) && kind_ != ShaderKind::Light) {
+      q.nameShader = kind_;
+      q.nameParam = v->paramIndex;
+    } else {
+      d_.warning(name->loc, std::string(toString(f)) +
+                                "() of a name that is neither known when linking nor a uniform "
+                                "string parameter of the shader: it returns 0");
+      return "0.0";
+    }
+    return queryReadCode(queries_.add(q), out->type, ex(out, Type()));
   }
   std::string messageCopy(Expr* out, const std::string& src, const Type& t) {
     if (t.isArray()) {

@@ -28,6 +28,7 @@ struct GroupInput {
   GroupMember* atmosphere = nullptr;
   std::vector<GroupMember*> lights;  // TslLight.shaderType = index
   std::function<uint32_t(const std::string&)> intern;
+  GroupQueries* queries = nullptr;  // out (when set): the group's host queries (Queries.h)
 };
 
 // Fills valueOffset/words and returns the parameter block size in words.

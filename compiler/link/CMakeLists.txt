@@ -8,6 +8,7 @@ add_library(tessera_slc STATIC
   ${PROJECT_SOURCE_DIR}/compiler/frontend/Sema.cpp
   ${PROJECT_SOURCE_DIR}/compiler/codegen/Prelude.cpp
   ${PROJECT_SOURCE_DIR}/compiler/codegen/Codegen.cpp
+  ${PROJECT_SOURCE_DIR}/compiler/codegen/Queries.cpp
   Link.cpp
   Fold.cpp)
 target_include_directories(tessera_slc PUBLIC ${PROJECT_SOURCE_DIR}/compiler/include ${PROJECT_SOURCE_DIR})

@@ -137,11 +137,12 @@ struct Role {
 };
 
 std::string link(const GroupDesc& group, const std::function<uint32_t(const std::string&)>& intern,
-                 std::vector<Diagnostic>* diagsOut) {
+                 std::vector<Diagnostic>* diagsOut, GroupQueries* queries = nullptr) {
   std::vector<std::unique_ptr<Analysed>> keep;
   std::vector<std::unique_ptr<GroupMember>> members;
   GroupInput in;
   in.intern = intern;
+  in.queries = queries;
   bool ok = true;
   auto make = [&](const CompiledShader* s, const std::string& prefix,
                   const std::optional<InstanceValues>* values) -> GroupMember* {
@@ -421,11 +422,23 @@ std::vector<uint32_t> quickOptimize(std::vector<uint32_t> words) {
 }
 }  // namespace
 
+std::string linkGroup(const GroupDesc& group,
+                      const std::function<uint32_t(const std::string&)>& intern,
+                      GroupQueries* queries) {
+  return link(group, intern, nullptr, queries);
+}
+
 std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
                                      const std::function<uint32_t(const std::string&)>& intern,
                                      std::string* error) {
+  return linkGroupSpirv(group, intern, error, nullptr);
+}
+
+std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
+                                     const std::function<uint32_t(const std::string&)>& intern,
+                                     std::string* error, GroupQueries* queries) {
   std::vector<Diagnostic> diags;
-  std::string glsl = link(group, intern, &diags);
+  std::string glsl = link(group, intern, &diags, queries);
   if (glsl.empty()) {
     if (error) *error = "shading group link failed:\n" + formatDiagnostics(diags);
     return {};

@@ -4,7 +4,8 @@
 
 add_library(tessera_shade STATIC Shade.cpp)
 target_include_directories(tessera_shade PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tessera_shade PUBLIC tessera_slc tessera_vk PRIVATE tessera_oiio)
+target_link_libraries(tessera_shade PUBLIC tessera_slc tessera_vk PRIVATE tessera_oiio
+                      tessera_hostqueries)
 
 add_executable(tessera-shade main.cpp)
 target_link_libraries(tessera-shade PRIVATE tessera_shade)

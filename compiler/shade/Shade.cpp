@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 
+#include "runtime/render/HostQueries.h"
+#include "runtime/state/GraphicsState.h"
 #include "runtime/vk/Context.h"
 #include "tessera/shading_abi.h"
 
@@ -212,6 +215,74 @@ sl::InstanceValues instanceValues(const CompiledShader& s, const std::vector<Par
   return v;
 }
 
+render::QueryValue queryValueOf(const ParamValue& p) {
+  render::QueryValue v;
+  v.type = p.type;
+  v.arraySize = p.arraySize;
+  v.floats = p.floats;
+  v.strings = p.strings;
+  return v;
+}
+
+// The answers to the group's attribute(), option(), rendererinfo() and textureinfo() calls.
+std::vector<uint32_t> hostQueryBlock(const ShadeOptions& o, const CompiledShader& main,
+                                     const sl::GroupQueries& queries, Interner& intern,
+                                     std::string* warnings) {
+  render::QueryValues attributes = render::standardAttributeValues();
+  for (const ParamValue& p : o.attributes) attributes[p.name] = queryValueOf(p);
+  state::Options frame;
+  frame.xres = o.width;
+  frame.yres = o.height;
+  render::QueryValues options = render::optionValues(frame);
+  for (const ParamValue& p : o.options) options[p.name] = queryValueOf(p);
+  render::TextureInfoCache textures(
+      [&](const std::string& name) -> std::string {
+        std::vector<std::string> tries;
+        if (name.empty() || name[0] != '/')
+          for (const std::string& d : o.textureDirs) tries.push_back(d + "/" + name);
+        tries.push_back(name);
+        for (const std::string& t : tries)
+          if (FILE* f = std::fopen(t.c_str(), "rb")) {
+            std::fclose(f);
+            return t;
+          }
+        return "";
+      },
+      {});
+  render::QueryContext c;
+  c.attributes = &attributes;
+  c.options = &options;
+  c.textures = &textures;
+  c.intern = [&](const std::string& s) { return intern(s); };
+  // A query named by a string parameter: the value given on the command line, else the
+  // shader's constant default.
+  c.stringParam = [&](sl::ShaderKind kind, int param) -> std::optional<std::string> {
+    if (kind != main.kind || param < 0 || size_t(param) >= main.params.size()) return std::nullopt;
+    const sl::ParamInfo& p = main.params[size_t(param)];
+    for (const ParamValue& g : o.shader.params)
+      if (g.name == p.name && !g.strings.empty()) return g.strings[0];
+    if (p.defaultIsConstant && !p.defaultStrings.empty()) return p.defaultStrings[0];
+    return std::nullopt;
+  };
+  std::vector<uint32_t> block = render::queryBlock(queries, c);
+  for (const std::string& w : textures.takeWarnings()) *warnings += "tessera-shade: " + w + "\n";
+  return block;
+}
+
+// The values given to the shader's specialised parameters (string operations fold on them).
+sl::InstanceValues instanceValues(const CompiledShader& s, const std::vector<ParamValue>& given) {
+  sl::InstanceValues v;
+  for (const sl::ParamInfo& p : s.params) {
+    if (!p.specialised) continue;
+    for (const ParamValue& g : given) {
+      if (g.name != p.name) continue;
+      if (p.type == BaseType::String && !g.strings.empty()) v.strings[p.name] = g.strings;
+      if (p.type == BaseType::Float && !g.floats.empty()) v.floats[p.name] = g.floats;
+    }
+  }
+  return v;
+}
+
 void putMatrix(std::vector<float>& m, const float (&cols)[16]) {
   m.insert(m.end(), cols, cols + 16);
 }
@@ -346,11 +417,18 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
   for (size_t i = 0; i < lightRecords.size(); ++i) lightLists.push_back(uint32_t(i));
 
   std::string linkError;
+  sl::GroupQueries queries;
   std::vector<uint32_t> spirv = sl::linkGroupSpirv(
-      group, [&](const std::string& s) { return intern(s); }, &linkError);
+      group, [&](const std::string& s) { return intern(s); }, &linkError, &queries);
   if (spirv.empty()) {
     r.error = "linking the shading group failed:\n" + linkError;
     return r;
+  }
+  uint32_t queryBlock = TSL_NONE;
+  if (queries.blockWords > 0) {
+    queryBlock = uint32_t(params.size());
+    std::vector<uint32_t> block = hostQueryBlock(o, *main, queries, intern, &r.warnings);
+    params.insert(params.end(), block.begin(), block.end());
   }
 
   // ----- matrices and spaces -----
@@ -404,6 +482,7 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
       grid.objectToCurrent = TSL_MATRIX_IDENTITY;
       grid.flags = TSL_GRID_HAS_N;
       grid.primitive = g;  // random() differs between grids
+      grid.queries = queryBlock;
       float* block = points.data() + grid.dataBase;
       auto set = [&](uint32_t row, uint32_t k, float x) {
         block[size_t(row) * TSL_MAX_GRID_POINTS + k] = x;

@@ -60,6 +60,11 @@ struct ShadeOptions {
   float time = 0, dtime = 0;
   uint32_t frame = 0;
   uint32_t printfWords = 1u << 18;  // capacity of the printf buffer (records beyond are lost)
+  // Host queries (runtime/render/HostQueries.h): attribute() and option() values by full name
+  // ("--attribute user:foo float 3"), over the standard attributes and the options of a
+  // width x height frame; textureinfo() looks texture names up in textureDirs, then as given.
+  std::vector<ParamValue> attributes, options;
+  std::vector<std::string> textureDirs;
 };
 
 struct Output {

@@ -1,4 +1,5 @@
 // tessera-shade: shades a W x H grid of points through a shader, like OSL's testshade.
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -20,6 +21,11 @@ const char* kUsage =
     "                            dPdtime) or an output parameter to an image (.exr .tif: float,\n"
     "                            .png: 8 bit); repeatable; default: -o Ci shade.exr\n"
     "  -I DIR, -D NAME[=VALUE]   preprocessor include directory, definition\n"
+    "  --attribute NAME TYPE VALUE...  what attribute(NAME, var) returns (\"user:foo\",\n"
+    "                            \"identifier:name\", \"ShadingRate\" ...); TYPE as for --param\n"
+    "  --option NAME TYPE VALUE...     what option(NAME, var) returns (\"Format\" defaults to\n"
+    "                            W H 1)\n"
+    "  --texturepath DIRS        ':'-separated directories textureinfo() searches\n"
     "  --time T, --dtime D, --frame N\n"
     "  --print VAR               print VAR at every point (x y: values) instead of, or as well "
     "as,\n"
@@ -68,6 +74,21 @@ int main(int argc, char** argv) {
       if (!shade::parseParam(args[i + 1], args[i + 2], args, &k, &p, &error)) return fail(error);
       o.shader.params.push_back(p);
       i = k;
+    } else if (a == "--attribute" || a == "--option") {
+      if (!need(2)) return fail(a + " needs NAME TYPE VALUE...");
+      size_t k = i + 3;
+      shade::ParamValue p;
+      if (!shade::parseParam(args[i + 1], args[i + 2], args, &k, &p, &error))
+        return fail(a + ": " + error);
+      (a == "--attribute" ? o.attributes : o.options).push_back(p);
+      i = k;
+    } else if (a == "--texturepath") {
+      if (!need(1)) return fail("--texturepath needs DIRS");
+      for (size_t at = 0, end; at <= args[i + 1].size(); at = end + 1) {
+        end = std::min(args[i + 1].find(':', at), args[i + 1].size());
+        if (end > at) o.textureDirs.push_back(args[i + 1].substr(at, end - at));
+      }
+      i += 2;
     } else if (a == "--light") {
       if (!need(1)) return fail("--light needs a shader");
       shade::ShaderRef l;

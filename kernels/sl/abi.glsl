@@ -3,7 +3,7 @@
 struct TslGrid {
   uint nu, nv, dataBase, numRows;
   uint surfaceParams, displacementParams, atmosphereParams, lightList;
-  uint objectToCurrent, flags, primitive, pad0;
+  uint objectToCurrent, flags, primitive, queries;  // queries: query block offset or TSL_NONE
   uint pad1, pad2, pad3, pad4;
 };
 struct TslLight {

@@ -15,7 +15,9 @@
 #include "runtime/geom/Dicer.h"
 #include "runtime/geom/Split.h"
 #include "runtime/output/Display.h"
+#include "runtime/render/HostQueries.h"
 #include "runtime/state/Camera.h"
+#include "runtime/state/SearchPath.h"
 #include "tessera/shading_abi.h"
 #include "tessera/sl/Shader.h"
 
@@ -70,6 +72,7 @@ struct Group {
   const sl::CompiledShader* atmosphere = nullptr;
   std::shared_ptr<vk::Pipeline> pipeline;
   bool failed = false;
+  sl::GroupQueries queries;  // attribute(), option() ... answered per primitive (HostQueries.h)
   // The instances' values of the specialised parameters (sl::ParamInfo::specialised).
   std::optional<sl::InstanceValues> displacementValues, surfaceValues, atmosphereValues;
 };
@@ -80,6 +83,8 @@ struct PrimRecord {
   uint32_t primBase = 0, numRows = TSL_ROW_BUILTIN_COUNT;
   uint32_t surfaceParams = TSL_NONE, displacementParams = TSL_NONE, atmosphereParams = TSL_NONE;
   uint32_t lightList = TSL_NONE, objectMatrix = 0, flags = 0, id = 0;
+  const state::Attributes* attributes = nullptr;  // for its host queries
+  uint32_t queries = TSL_NONE;                    // TslGrid.queries
 };
 
 struct GridRec {
@@ -391,6 +396,7 @@ void Renderer::renderWorld(const state::World& world) {
     for (geom::Primitive& p : built) {
       PrimRecord r;
       r.group = git->second;
+      r.attributes = &a;
       r.id = uint32_t(prims.size());
       r.objectMatrix = fr.addMatrix(item.objectToCamera);
       r.lightList = fr.lightListOf(on);
@@ -479,7 +485,7 @@ void Renderer::renderWorld(const state::World& world) {
     desc.atmosphereValues = g.atmosphereValues;
     desc.lightValues = lightTypeValues;
     }
-    std::vector<uint32_t> spirv = sl::linkGroupSpirv(desc, internFn, &error);
+    std::vector<uint32_t> spirv = sl::linkGroupSpirv(desc, internFn, &error, &g.queries);
     if (spirv.empty()) {
       g.failed = true;
       report(rib::Severity::Error, {world.sourceFile, 0},
@@ -500,6 +506,34 @@ void Renderer::renderWorld(const state::World& world) {
   }
   st.groups = std::count(used.begin(), used.end(), true);
   st.hostMs["link"] += msSince(t0);
+
+  // ---- Host queries: the answers of attribute(), option() ... per primitive ----
+  {
+    std::string ribDir = world.sourceFile.substr(0, world.sourceFile.find_last_of('/') + 1);
+    auto c2w = camToWorld.toFloats();
+    TextureInfoCache textures(
+        [&](const std::string& n) {
+          return state::findOnSearchPath(n, opt.searchPath("texture"), {}, ribDir);
+        },
+        std::vector<float>(c2w.begin(), c2w.end()));
+    FrameQueries queries(opt, &textures, internFn);
+    for (PrimRecord& p : prims) {
+      const Group& g = groups[size_t(p.group)];
+      p.queries = queries.block(
+          g.queries, *p.attributes,
+          [&](sl::ShaderKind k, int i) -> std::optional<std::string> {
+            bool surf = k == sl::ShaderKind::Surface, disp = k == sl::ShaderKind::Displacement;
+            const sl::CompiledShader* s = surf ? g.surface : disp ? g.displacement : g.atmosphere;
+            uint32_t b = surf ? p.surfaceParams : disp ? p.displacementParams : p.atmosphereParams;
+            if (!s) return std::nullopt;
+            return paramBlockString(*s, fr.params.w, b, i,
+                                    [&](uint32_t id) { return fr.strings.at(id); });
+          },
+          &fr.params.w);
+    }
+    for (const std::string& w : textures.takeWarnings())
+      report(rib::Severity::Warning, {world.sourceFile, 0}, w);
+  }
 
   // ---- Frame buffers ----
   t0 = Clock::now();
@@ -579,6 +613,7 @@ void Renderer::renderWorld(const state::World& world) {
       t.objectToCurrent = p.objectMatrix;
       t.flags = p.flags;
       t.primitive = p.id;
+      t.queries = p.queries;
       batchGrids.push_back(t);
       auto dg = geom::packDiceGrid(g.desc, t.dataBase, p.primBase, p.prim.flipNormals);
       auto& dw = diceWords[int(p.prim.family)];

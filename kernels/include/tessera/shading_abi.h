@@ -58,6 +58,12 @@
  *     lightLists[] of count + interned ids of the light's __category names (split at ','),
  *     or TSL_NONE; illuminance("name", ...) / ("-name", ...) test those ids.
  *   - Random numbers are seeded from (grid.primitive, k, pc.frame).
+ *   - Host queries (attribute(), option(), rendererinfo(), textureinfo()): grid.queries is the
+ *     word offset in params[] of the grid's query block, or TSL_NONE (every query returns 0).
+ *     The linker's GroupQueries gives each query's slot: params[queries + offset] is 1 when
+ *     the host found a value of the asked type (its words follow, laid out like an inline
+ *     parameter value), else 0. The host evaluates the queries per primitive (attributes) and
+ *     frame (options), so the block belongs to the primitive, not the shader instance.
  *   - messages[] (printf): word 0 = words used (the runtime zeroes it before the dispatch),
  *     word 1 = capacity in words of the whole buffer; records from word 2 on, each
  *     [words in the record, format string id, grid.primitive, point k, argument words...]
@@ -121,7 +127,11 @@ struct TslGrid {
   uint32_t objectToCurrent;  // matrix index: object space of the primitive -> current
   uint32_t flags;            // TSL_GRID_*
   uint32_t primitive;        // primitive id (random seeds, messages)
-  uint32_t pad[5];
+  // Word offset in params[] of the grid's query block (attribute(), option(), rendererinfo(),
+  // textureinfo() answers; layout: tessera::sl::GroupQueries), or TSL_NONE. Was pad[0]; the
+  // default keeps zero-initialised grids ("TslGrid g{}") meaning "no queries".
+  uint32_t queries = TSL_NONE;
+  uint32_t pad[4];
 };
 static_assert(sizeof(TslGrid) == 64);
 

@@ -171,6 +171,46 @@ std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
                                      const std::function<uint32_t(const std::string&)>& intern,
                                      std::string* error);
 
+// --- host queries (extension): attribute(), option(), rendererinfo(), textureinfo() ---
+// Their answers depend on the primitive's attributes, the frame's options and texture files,
+// all host-side and looked up by name: the linker collects each distinct query of a group and
+// the kernel reads the answers from a per-grid query block in params[] at TslGrid.queries
+// (TSL_NONE: no block; every query then returns 0). Slot q of the block is the word at
+// `offset`: 1 when found (the value follows, `words` words laid out like a parameter value:
+// float 1, triple 3, matrix 16, string 1 interned id, arrays element by element), 0 when not
+// (the SL call returns 0 and leaves its output untouched).
+enum class QueryFunction { Attribute, Option, RendererInfo, TextureInfo };
+const char* toString(QueryFunction);
+
+struct HostQuery {
+  QueryFunction function = QueryFunction::Attribute;
+  // The queried name (textureinfo: the texture name) as a literal, or, when nameParam >= 0,
+  // the value of uniform string parameter nameParam (index in CompiledShader::params) of the
+  // group's shader of kind nameShader (Surface, Displacement or Volume = atmosphere) on the
+  // grid being shaded.
+  std::string name;
+  ShaderKind nameShader = ShaderKind::Surface;
+  int nameParam = -1;
+  std::string dataName;             // textureinfo: the field ("resolution", "type", ...)
+  BaseType type = BaseType::Float;  // the output variable's type
+  int arraySize = 0;                // 0: not an array
+  uint32_t offset = 0;              // word offset of the slot's found flag in the block
+  uint32_t words = 1;               // words of the value after the flag
+};
+
+struct GroupQueries {
+  std::vector<HostQuery> queries;
+  uint32_t blockWords = 0;  // size of the query block; 0: the group makes no host queries
+};
+
+// linkGroup / linkGroupSpirv that also return the group's host queries.
+std::string linkGroup(const GroupDesc& group,
+                      const std::function<uint32_t(const std::string&)>& intern,
+                      GroupQueries* queries);
+std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
+                                     const std::function<uint32_t(const std::string&)>& intern,
+                                     std::string* error, GroupQueries* queries);
+
 // printf() output of a shading dispatch: decodes the records of the messages buffer
 // (binding 7, layout in shading_abi.h) into text, one record after the other, sorted by
 // (primitive, point) and in program order within a point. `stringOf` gives the text of an

@@ -1,0 +1,123 @@
+// attribute() through the renderer: two spheres share one Surface call but have different
+// attributes, so one shading group, one shader instance, and different pixels. The colours
+// expected are the ones the RIB gives (the shader returns them unlit, opaque).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+
+#include "runtime/render/Renderer.h"
+#include "runtime/state/GraphicsState.h"
+#include "runtime/vk/testing/GpuTest.h"
+#include "tessera/rib/Reader.h"
+
+namespace tessera {
+namespace {
+
+using vk::testing::GpuTest;
+
+struct Rendered {
+  hider::Image image;
+  std::vector<std::string> messages;
+  float at(int x, int y, int c) const { return image.rgba[size_t(y * image.width + x) * 4 + c]; }
+};
+
+Rendered render(const std::string& rib, const std::string& shaderDir) {
+  Rendered out;
+  render::RenderOptions ro;
+  ro.writeDisplays = false;
+  ro.standardShaderDirs = {TESSERA_TEST_SHADER_DIR};
+  ro.shaderDirs = {shaderDir};
+  auto sink = [&](const rib::Diagnostic& d) { out.messages.push_back(rib::formatDiagnostic(d)); };
+  render::Renderer renderer(vk::testing::gpuContext(), ro, sink);
+  state::GraphicsState gs(&renderer, sink);
+  rib::Reader reader(gs);
+  reader.setDiagnosticHandler(sink);
+  reader.readString(rib, "test.rib");
+  EXPECT_EQ(renderer.frames(), 1u);
+  out.image = renderer.lastImage();
+  return out;
+}
+
+class QueriesRender : public GpuTest {
+ protected:
+  void SetUp() override {
+    GpuTest::SetUp();
+    char tmpl[] = "/tmp/tessera_queries_render_XXXXXX";
+    dir_ = mkdtemp(tmpl);
+    // Magenta where the attribute is missing; the identifier halves the right sphere.
+    std::ofstream(dir_ + "/querytint.sl") << R"(
+surface querytint() {
+  color tint = color(1, 0, 1);
+  string id = "";
+  attribute("user:tint", tint);
+  attribute("identifier:name", id);
+  Oi = Os;
+  Ci = tint * (id == "right" ? 0.5 : 1);
+}
+)";
+  }
+  void TearDown() override {
+    std::filesystem::remove_all(dir_);
+    GpuTest::TearDown();
+  }
+  std::string dir_;
+};
+
+// 64 x 32 pixels over screen x in [-2, 2], y in [-1, 1]: a sphere of radius 0.8 at x = -1
+// covers pixels around (16, 16), at x = +1 around (48, 16); the corners are empty.
+const char* kScene = R"(Format 64 32 1
+Projection "orthographic"
+ScreenWindow -2 2 -1 1
+PixelSamples 2 2
+PixelFilter "box" 1 1
+WorldBegin
+Surface "querytint"
+AttributeBegin
+  Attribute "user" "color tint" [0.75 0.5 0.25]
+  Attribute "identifier" "name" "left"
+  Translate -1 0 5
+  Sphere 0.8 -0.8 0.8 360
+AttributeEnd
+AttributeBegin
+  Attribute "user" "color tint" [0.25 0.5 1]
+  Attribute "identifier" "name" "right"
+  Translate 1 0 5
+  Sphere 0.8 -0.8 0.8 360
+AttributeEnd
+%s
+WorldEnd
+)";
+
+TEST_F(QueriesRender, SpheresSharingASurfaceSeeTheirOwnAttributes) {
+  std::string rib = kScene;
+  rib.replace(rib.find("%s"), 2, "");
+  Rendered r = render(rib, dir_);
+  for (const std::string& m : r.messages) ADD_FAILURE() << m;
+  ASSERT_EQ(r.image.width, 64);
+  const float left[3] = {0.75f, 0.5f, 0.25f}, right[3] = {0.125f, 0.25f, 0.5f};
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(r.at(16, 16, c), left[c], 2e-3) << c;
+    EXPECT_NEAR(r.at(48, 16, c), right[c], 2e-3) << c;
+    EXPECT_EQ(r.at(0, 0, c), 0.0f);
+  }
+  EXPECT_NEAR(r.at(16, 16, 3), 1.0f, 1e-6);
+}
+
+TEST_F(QueriesRender, MissingAttributeKeepsTheShadersDefault) {
+  // A third sphere, at the top centre, without the attribute: magenta.
+  std::string rib = kScene;
+  rib.replace(rib.find("%s"), 2,
+              "AttributeBegin Translate 0 0.6 5 Sphere 0.3 -0.3 0.3 360 AttributeEnd");
+  Rendered r = render(rib, dir_);
+  for (const std::string& m : r.messages) ADD_FAILURE() << m;
+  // Screen (0, 0.6) is raster (32, 6.4): pixel (31, 6) / (32, 6) centres are inside.
+  EXPECT_NEAR(r.at(32, 6, 0), 1.0f, 2e-3);
+  EXPECT_NEAR(r.at(32, 6, 1), 0.0f, 2e-3);
+  EXPECT_NEAR(r.at(32, 6, 2), 1.0f, 2e-3);
+  EXPECT_NEAR(r.at(16, 16, 0), 0.75f, 2e-3);
+}
+
+}  // namespace
+}  // namespace tessera
