@@ -13,8 +13,8 @@
 #include "Queries.h"
 #include "compiler/frontend/Builtins.h"
 #include "compiler/frontend/Sema.h"
-#include "tessera/embedded.h"
 #include "compiler/link/Fold.h"
+#include "tessera/embedded.h"
 
 namespace tessera::sl {
 
@@ -217,12 +217,12 @@ class Gen {
   std::string tmp(const char* base) { return std::string("tsl_") + base + std::to_string(++tmp_); }
   std::string ind() const { return std::string(size_t(indent_) * 2, ' '); }
   uint32_t intern(const std::string& s) { return g_.intern(s); }
-
-  // ------------------------------------------------------------------------------------
   // Compile-time values with the instance's specialised parameters (Fold.h).
   ConstFolder folder(bool assumeParams = false) const {
     return ConstFolder(cur_ ? cur_->values : nullptr, cur_ ? &cur_->params : nullptr, assumeParams);
   }
+
+  // ------------------------------------------------------------------------------------
   std::string privateGlobals() {
     return "TslGrid tsl_grid;\nuint tsl_k, tsl_kc, tsl_n, tsl_shaderMat, tsl_curLightType;\n"
            "bool tsl_lit;\nvec3 tsl_lightAxis;\nuint tsl_rng;\n"
@@ -427,8 +427,6 @@ class Gen {
       Type el = v->type.element();
       int n = v->type.arraySize > 0 ? v->type.arraySize : 1;
       uint32_t per = el.kind == TypeKind::Matrix ? 16 : el.isTriple() ? 3 : 1;
-      std::string h = tmp("h");
-      out += ind() + "{\n";
       {
         // A specialised parameter is a constant of this instance's kernel.
         std::vector<std::string> strs;
@@ -447,6 +445,8 @@ class Gen {
           continue;
         }
       }
+      std::string h = tmp("h");
+      out += ind() + "{\n";
       ++indent_;
       out += ind() + "uint " + h + " = tsl_params[tsl_pb + " + u32(uint32_t(i + 1)) + "];\n";
       auto loadInline = [&](int e) {
@@ -478,6 +478,14 @@ class Gen {
       auto lhs = [&](int e) {
         return v->type.arraySize > 0 ? v->glsl + "[" + std::to_string(e) + "]" : v->glsl;
       };
+      // A specialised instance says which parameters are bound to rows (InstanceValues::rows).
+      bool bindingKnown = cur_->values != nullptr;
+      if (bindingKnown && cur_->values->rows.count(v->name)) {
+        for (int e = 0; e < n; ++e) out += ind() + lhs(e) + " = " + loadRow(e) + ";\n";
+        --indent_;
+        out += ind() + "}\n";
+        continue;
+      }
       out += ind() + "if (" + h + " == TSL_NONE) {\n";
       for (int e = 0; e < n; ++e) out += ind() + "  " + lhs(e) + " = " + loadInline(e) + ";\n";
       out += ind() + "} else if (" + h + " == " + u32(kParamDefault) + ") {\n";
@@ -496,9 +504,14 @@ class Gen {
         for (int e = 0; e < n; ++e) out += ind() + lhs(e) + " = " + zeroOf(el) + ";\n";
       }
       --indent_;
-      out += ind() + "} else {\n";
-      for (int e = 0; e < n; ++e) out += ind() + "  " + lhs(e) + " = " + loadRow(e) + ";\n";
-      out += ind() + "}\n";
+      if (bindingKnown) {
+        // Inline or default on this instance: grid-uniform, no per-point path.
+        out += ind() + "}\n";
+      } else {
+        out += ind() + "} else {\n";
+        for (int e = 0; e < n; ++e) out += ind() + "  " + lhs(e) + " = " + loadRow(e) + ";\n";
+        out += ind() + "}\n";
+      }
       --indent_;
       out += ind() + "}\n";
     }
@@ -551,13 +564,13 @@ class Gen {
   }
 
   std::string stmt(Stmt* s) {
-    bool top = (masks_.empty() || (funcMasked_ && masks_.size() == 1)) && nativeVarying_ == 0 &&
-               func_->isShader && func_->usesAnyPoint && varyingStmt(s);
     // An `if` whose condition is known for this instance: only the branch taken.
     if (bool c; s->kind == StmtKind::If && folder().truth(s->exprs[0].get(), &c)) {
       Stmt* taken = c ? s->body[0].get() : s->body.size() > 1 ? s->body[1].get() : nullptr;
       return taken ? stmt(taken) : "";
     }
+    bool top = (masks_.empty() || (funcMasked_ && masks_.size() == 1)) && nativeVarying_ == 0 &&
+               func_->isShader && func_->usesAnyPoint && varyingStmt(s);
     std::string out = stmtDispatch(s);
     if (top) {
       std::set<VarDecl*> vars;
@@ -991,8 +1004,6 @@ class Gen {
   std::string ex(Expr* e, const Type& to) { return conv(exNatural(e), e->type, to); }
 
   std::string exNatural(Expr* e) {
-    switch (e->kind) {
-      case ExprKind::Number:
     // Strings and conditions known for this instance are constants (no per-point work).
     if (e->kind != ExprKind::String && e->kind != ExprKind::Number) {
       std::string fs;
@@ -1000,6 +1011,8 @@ class Gen {
       if (e->type.is(TypeKind::String) && folder().str(e, &fs)) return u32(intern(fs));
       if (e->type.is(TypeKind::Bool) && folder().truth(e, &fb)) return fb ? "true" : "false";
     }
+    switch (e->kind) {
+      case ExprKind::Number:
         return flt(e->number);
       case ExprKind::String:
         return u32(intern(e->text));
@@ -1016,10 +1029,10 @@ class Gen {
         return e->postfix ? "(" + ex(e->args[0].get(), Type()) + e->text + ")"
                           : "(" + e->text + ex(e->args[0].get(), Type()) + ")";
       case ExprKind::Ternary:
-        return "(" + ex(e->args[0].get(), Type(TypeKind::Bool)) + " ? " +
-               ex(e->args[1].get(), e->type) + " : " + ex(e->args[2].get(), e->type) + ")";
         if (bool c; folder().truth(e->args[0].get(), &c))
           return ex(e->args[c ? 1 : 2].get(), e->type);
+        return "(" + ex(e->args[0].get(), Type(TypeKind::Bool)) + " ? " +
+               ex(e->args[1].get(), e->type) + " : " + ex(e->args[2].get(), e->type) + ")";
       case ExprKind::Index: {
         std::string base = ex(e->args[0].get(), Type());
         return base + "[clamp(int(" + ex(e->args[1].get(), Type(TypeKind::Float)) + "), 0, " +

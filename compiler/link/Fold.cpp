@@ -122,6 +122,7 @@ bool ConstFolder::paramStrings(const VarDecl* v, std::vector<std::string>* out) 
   if (!p || v->type.kind != TypeKind::String) return false;
   size_t n = size_t(v->type.arraySize > 0 ? v->type.arraySize : 1);
   out->clear();
+  if (values_ && values_->rows.count(v->name)) return false;  // per point on this instance
   if (values_) {
     auto it = values_->strings.find(v->name);
     if (it != values_->strings.end() && !it->second.empty()) {
@@ -151,6 +152,7 @@ bool ConstFolder::paramFloats(const VarDecl* v, std::vector<float>* out) const {
   if (!p || v->type.kind != TypeKind::Float) return false;
   size_t n = size_t(v->type.arraySize > 0 ? v->type.arraySize : 1);
   out->clear();
+  if (values_ && values_->rows.count(v->name)) return false;
   if (values_) {
     auto it = values_->floats.find(v->name);
     if (it != values_->floats.end() && it->second.size() >= n) {

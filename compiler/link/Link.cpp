@@ -87,9 +87,9 @@ std::unique_ptr<Analysed> analyse(const std::string& text, const std::string& na
   so.requireShader = requireShader;
   // Checked even after syntax errors, so semantic errors of the file are reported too.
   check(a->module, *a->diags, so, &a->params);
+  if (a->module.shader) markSpecialisedParams(a->module, a->params);
   a->ok = !a->diags->hasErrors() && (a->module.shader || !requireShader);
   // Syntax errors are found before semantic ones; report them all in source order.
-  if (a->module.shader) markSpecialisedParams(a->module, a->params);
   std::stable_sort(a->diags->list().begin(), a->diags->list().end(),
                    [&](const Diagnostic& x, const Diagnostic& y) {
                      int fx = a->files.fileIndexIfKnown(x.file),
@@ -160,11 +160,11 @@ std::string link(const GroupDesc& group, const std::function<uint32_t(const std:
     m->module = &a->module;
     m->params = a->params;
     m->diags = a->diags.get();
+    if (values && values->has_value()) m->values = &**values;
     keep.push_back(std::move(a));
     members.push_back(std::move(m));
     return members.back().get();
   };
-    if (values && values->has_value()) m->values = &**values;
   in.displacement = make(group.displacement, "d_", &group.displacementValues);
   in.surface = make(group.surface, "s_", &group.surfaceValues);
   in.atmosphere = make(group.atmosphere, "a_", &group.atmosphereValues);
@@ -629,6 +629,7 @@ std::unique_ptr<CompiledShader> readCompiledShader(const std::string& path, std:
     p.varying = fl & 1;
     p.output = fl & 2;
     p.defaultIsConstant = fl & 4;
+    p.specialised = fl & 8;
     p.arraySize = int(r.u32());
     p.valueOffset = r.u32();
     p.words = r.u32();
@@ -647,7 +648,6 @@ std::unique_ptr<CompiledShader> readCompiledShader(const std::string& path, std:
     std::memcpy(s->spirv.data(), d.data() + r.p, size_t(nw) * 4);
     r.p += size_t(nw) * 4;
   } else {
-    p.specialised = fl & 8;
     r.bad = true;
   }
   uint32_t nl = r.u32();
@@ -661,10 +661,6 @@ std::unique_ptr<CompiledShader> readCompiledShader(const std::string& path, std:
     if (error) *error = path + ": truncated or damaged .tso file";
     return nullptr;
   }
-  return s;
-}
-
-}  // namespace tessera::sl
   if (version == 1) {
     // Written before ParamInfo::specialised existed: recomputed from the source it keeps.
     auto a =
@@ -676,3 +672,7 @@ std::unique_ptr<CompiledShader> readCompiledShader(const std::string& path, std:
     for (size_t i = 0; i < s->params.size(); ++i)
       s->params[i].specialised = a->params[i].specialised;
   }
+  return s;
+}
+
+}  // namespace tessera::sl

@@ -201,20 +201,6 @@ bool addParamBlock(const CompiledShader& s, const std::vector<ParamValue>& given
   return true;
 }
 
-// The values given to the shader's specialised parameters (string operations fold on them).
-sl::InstanceValues instanceValues(const CompiledShader& s, const std::vector<ParamValue>& given) {
-  sl::InstanceValues v;
-  for (const sl::ParamInfo& p : s.params) {
-    if (!p.specialised) continue;
-    for (const ParamValue& g : given) {
-      if (g.name != p.name) continue;
-      if (p.type == BaseType::String && !g.strings.empty()) v.strings[p.name] = g.strings;
-      if (p.type == BaseType::Float && !g.floats.empty()) v.floats[p.name] = g.floats;
-    }
-  }
-  return v;
-}
-
 render::QueryValue queryValueOf(const ParamValue& p) {
   render::QueryValue v;
   v.type = p.type;
@@ -355,6 +341,12 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
     group.lights.push_back(lights[i].get());
     lightRefs.push_back(&o.lights[i]);
   }
+  // Each shader is its own instance: specialised on the values given to it.
+  if (group.surface) group.surfaceValues = instanceValues(*main, o.shader.params);
+  if (group.displacement) group.displacementValues = instanceValues(*main, o.shader.params);
+  if (group.atmosphere) group.atmosphereValues = instanceValues(*main, o.shader.params);
+  for (size_t i = 0; i < group.lights.size(); ++i)
+    group.lightValues.push_back(instanceValues(*group.lights[i], lightRefs[i]->params));
 
   Interner intern;
   static const char* const kSpaces[] = {"current", "camera", "world", "object",
@@ -415,6 +407,18 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
   uint32_t lightList = uint32_t(lightLists.size());
   lightLists.push_back(uint32_t(lightRecords.size()));
   for (size_t i = 0; i < lightRecords.size(); ++i) lightLists.push_back(uint32_t(i));
+  // Parameters given rows (outputs asked for) are read per point; the rest decode uniform.
+  auto addRows = [&](std::optional<sl::InstanceValues>& v, const CompiledShader& s, uint32_t at) {
+    for (size_t i = 0; v && at != TSL_NONE && i < s.params.size(); ++i)
+      if (params[at + 1 + i] != TSL_NONE && params[at + 1 + i] != sl::kParamDefault)
+        v->rows.insert(s.params[i].name);
+  };
+  addRows(group.surface ? group.surfaceValues
+          : group.displacement ? group.displacementValues
+                               : group.atmosphereValues,
+          *main, mainBlock);
+  for (size_t i = 0; i < lightRecords.size(); ++i)
+    addRows(group.lightValues[i], *group.lights[i], lightRecords[i].params);
 
   std::string linkError;
   sl::GroupQueries queries;
@@ -433,12 +437,6 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
 
   // ----- matrices and spaces -----
   const float n = 0.01f, f = 10000.0f, a = f / (f - n), b = -f * n / (f - n);
-  // Each shader is its own instance: specialised on the values given to it.
-  if (group.surface) group.surfaceValues = instanceValues(*main, o.shader.params);
-  if (group.displacement) group.displacementValues = instanceValues(*main, o.shader.params);
-  if (group.atmosphere) group.atmosphereValues = instanceValues(*main, o.shader.params);
-  for (size_t i = 0; i < group.lights.size(); ++i)
-    group.lightValues.push_back(instanceValues(*group.lights[i], lightRefs[i]->params));
   const float W = float(o.width), H = float(o.height);
   std::vector<float> matrices;
   const float identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};

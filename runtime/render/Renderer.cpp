@@ -70,11 +70,11 @@ struct Group {
   const sl::CompiledShader* displacement = nullptr;
   const sl::CompiledShader* surface = nullptr;
   const sl::CompiledShader* atmosphere = nullptr;
+  // The instances' values of the specialised parameters (sl::ParamInfo::specialised).
+  std::optional<sl::InstanceValues> displacementValues, surfaceValues, atmosphereValues;
   std::shared_ptr<vk::Pipeline> pipeline;
   bool failed = false;
   sl::GroupQueries queries;  // attribute(), option() ... answered per primitive (HostQueries.h)
-  // The instances' values of the specialised parameters (sl::ParamInfo::specialised).
-  std::optional<sl::InstanceValues> displacementValues, surfaceValues, atmosphereValues;
 };
 
 struct PrimRecord {
@@ -131,20 +131,18 @@ struct Renderer::Frame {
     return at;
   }
 
-  // Writes the parameter block of `cs` for instance `inst` on primitive `prim` (may be null) and
-  // returns its word offset. Primitive variables named like a parameter override the
-  // instance's value; varying ones get a point-block row (allocated in *rows / *bindings).
-  uint32_t paramBlock(const sl::CompiledShader& cs, const state::ShaderInstance* inst,
-                      const geom::Primitive* prim, std::map<std::string, uint32_t>* rowOf,
   // The values instance `inst` on `prim` gives the specialised parameters of `cs` (string
   // operations fold on them: the group is linked per distinct set), with the same precedence
   // as paramBlock(): a constant primitive variable, then the instance's list, else the
-  // default. None when a specialised float is bound to a per-point primitive variable: then
-  // the kernel reads the parameters from the block, unspecialised.
-  static std::optional<sl::InstanceValues> instanceValues(const sl::CompiledShader& cs,
-                                                          const state::ShaderInstance* inst,
-                                                          const geom::Primitive* prim) {
+  // default; and the parameters that parameter block `block` binds to point-block rows.
+  std::optional<sl::InstanceValues> instanceValues(const sl::CompiledShader& cs,
+                                                   const state::ShaderInstance* inst,
+                                                   const geom::Primitive* prim, uint32_t block) {
     sl::InstanceValues v;
+    for (size_t i = 0; i < cs.params.size(); ++i) {
+      uint32_t h = params.w[block + 1 + i];
+      if (h != TSL_NONE && h != sl::kParamDefault) v.rows.insert(cs.params[i].name);
+    }
     for (const sl::ParamInfo& p : cs.params) {
       if (!p.specialised) continue;
       const geom::PrimVar* pv = prim && !isGlobalName(p.name) ? prim->primvar(p.name) : nullptr;
@@ -156,8 +154,7 @@ struct Renderer::Frame {
           uint32_t(pv->components) == uint32_t(std::max(1, p.arraySize))) {
         bool perPoint = pv->interp == geom::Interp::Varying || pv->interp == geom::Interp::Vertex ||
                         (pv->interp == geom::Interp::Uniform && prim->numFaces > 1);
-        if (perPoint) return std::nullopt;
-        v.floats[p.name] = pv->values;
+        if (!perPoint) v.floats[p.name] = pv->values;  // else a row (v.rows)
         continue;
       }
       if (!inst) continue;
@@ -175,6 +172,11 @@ struct Renderer::Frame {
     return v;
   }
 
+  // Writes the parameter block of `cs` for instance `inst` on primitive `prim` (may be null) and
+  // returns its word offset. Primitive variables named like a parameter override the
+  // instance's value; varying ones get a point-block row (allocated in *rows / *bindings).
+  uint32_t paramBlock(const sl::CompiledShader& cs, const state::ShaderInstance* inst,
+                      const geom::Primitive* prim, std::map<std::string, uint32_t>* rowOf,
                       std::vector<geom::RowBinding>* bindings, uint32_t* numRows) {
     uint32_t base = uint32_t(params.w.size());
     uint32_t words = std::max<uint32_t>(cs.paramBlockWords, 1 + uint32_t(cs.params.size()));
@@ -302,13 +304,13 @@ void Renderer::renderWorld(const state::World& world) {
   // ---- Lights ----
   auto t0 = Clock::now();
   std::vector<const sl::CompiledShader*> lightTypes;
+  // One light type per shader and distinct values of its specialised parameters.
+  std::vector<std::optional<sl::InstanceValues>> lightTypeValues;
   std::vector<int> lightSlot(world.lights.size(), -1);  // world light -> lights[] index
   std::map<const state::ShaderInstance*, const sl::CompiledShader*> resolved;
   std::set<const state::ShaderInstance*> reported;
   auto resolve = [&](const std::shared_ptr<const state::ShaderInstance>& inst,
                      sl::ShaderKind want) -> const sl::CompiledShader* {
-  // One light type per shader and distinct values of its specialised parameters.
-  std::vector<std::optional<sl::InstanceValues>> lightTypeValues;
     if (!inst) return nullptr;
     auto it = resolved.find(inst.get());
     if (it != resolved.end()) return it->second;
@@ -329,7 +331,11 @@ void Renderer::renderWorld(const state::World& world) {
     const state::Light& l = world.lights[i];
     const sl::CompiledShader* s = resolve(l.shader, sl::ShaderKind::Light);
     if (!s) continue;
-    std::optional<sl::InstanceValues> values = Frame::instanceValues(*s, l.shader.get(), nullptr);
+    std::map<std::string, uint32_t> noRows;
+    std::vector<geom::RowBinding> noBindings;
+    uint32_t rows = 0;
+    uint32_t block = fr.paramBlock(*s, l.shader.get(), nullptr, &noRows, &noBindings, &rows);
+    std::optional<sl::InstanceValues> values = fr.instanceValues(*s, l.shader.get(), nullptr, block);
     uint32_t type = 0;
     while (type < lightTypes.size() && !(lightTypes[type] == s && lightTypeValues[type] == values))
       ++type;
@@ -337,10 +343,6 @@ void Renderer::renderWorld(const state::World& world) {
       lightTypes.push_back(s);
       lightTypeValues.push_back(values);
     }
-    std::map<std::string, uint32_t> noRows;
-    std::vector<geom::RowBinding> noBindings;
-    uint32_t rows = 0;
-    uint32_t block = fr.paramBlock(*s, l.shader.get(), nullptr, &noRows, &noBindings, &rows);
     // __category: the names illuminance(category, ...) matches, as interned ids.
     uint32_t categories = TSL_NONE;
     for (const rib::Param& q : l.shader->params)
@@ -395,27 +397,10 @@ void Renderer::renderWorld(const state::World& world) {
       if (a.lightsOn[i] && lightSlot[i] >= 0) on.push_back(uint32_t(lightSlot[i]));
     for (geom::Primitive& p : built) {
       PrimRecord r;
-      r.group = git->second;
       r.attributes = &a;
       r.id = uint32_t(prims.size());
       r.objectMatrix = fr.addMatrix(item.objectToCamera);
       r.lightList = fr.lightListOf(on);
-      // The group: the shaders and their instances' specialised values on this primitive.
-      Group g;
-      g.displacement = disp;
-      g.surface = surf;
-      g.atmosphere = atm;
-      g.surfaceValues = Frame::instanceValues(*surf, a.surface.get(), &p);
-      if (disp) g.displacementValues = Frame::instanceValues(*disp, a.displacement.get(), &p);
-      if (atm) g.atmosphereValues = Frame::instanceValues(*atm, a.atmosphere.get(), &p);
-      auto keyOf = [](const std::optional<sl::InstanceValues>& v) {
-        return v ? "{" + v->key() + "}" : std::string("-");
-      };
-      auto key = std::make_tuple(
-          (const void*)disp, (const void*)surf, (const void*)atm,
-          keyOf(g.displacementValues) + keyOf(g.surfaceValues) + keyOf(g.atmosphereValues));
-      auto [git, inserted] = groupOf.emplace(key, int(groups.size()));
-      if (inserted) groups.push_back(std::move(g));
       r.flags = (p.flipNormals ? TSL_GRID_FLIP_NORMALS : 0u) |
                 (a.sides == 2 ? TSL_GRID_TWO_SIDED : 0u) | (p.hasN ? TSL_GRID_HAS_N : 0u);
       std::map<std::string, uint32_t> rowOf;
@@ -428,6 +413,29 @@ void Renderer::renderWorld(const state::World& world) {
             fr.paramBlock(*disp, a.displacement.get(), &p, &rowOf, &bindings, &rows);
       if (atm)
         r.atmosphereParams = fr.paramBlock(*atm, a.atmosphere.get(), &p, &rowOf, &bindings, &rows);
+      {
+        // The group: the shaders, their instances' specialised values on this primitive and
+        // which parameters are bound to rows (the rest decode grid-uniform).
+        Group g;
+        g.displacement = disp;
+        g.surface = surf;
+        g.atmosphere = atm;
+        g.surfaceValues = fr.instanceValues(*surf, a.surface.get(), &p, r.surfaceParams);
+        if (disp)
+          g.displacementValues =
+              fr.instanceValues(*disp, a.displacement.get(), &p, r.displacementParams);
+        if (atm)
+          g.atmosphereValues = fr.instanceValues(*atm, a.atmosphere.get(), &p, r.atmosphereParams);
+        auto keyOf = [](const std::optional<sl::InstanceValues>& v) {
+          return v ? "{" + v->key() + "}" : std::string("-");
+        };
+        auto key = std::make_tuple(
+            (const void*)disp, (const void*)surf, (const void*)atm,
+            keyOf(g.displacementValues) + keyOf(g.surfaceValues) + keyOf(g.atmosphereValues));
+        auto [git, inserted] = groupOf.emplace(key, int(groups.size()));
+        if (inserted) groups.push_back(std::move(g));
+        r.group = git->second;
+      }
       r.numRows = rows;
       r.primBase = geom::packPrimitive(p, bindings, &fr.prims.w);
       r.prim = std::move(p);
@@ -471,6 +479,10 @@ void Renderer::renderWorld(const state::World& world) {
     desc.surface = g.surface;
     desc.atmosphere = g.atmosphere;
     desc.lights = lightTypes;
+    desc.displacementValues = g.displacementValues;
+    desc.surfaceValues = g.surfaceValues;
+    desc.atmosphereValues = g.atmosphereValues;
+    desc.lightValues = lightTypeValues;
     std::string error;
     if (const char* dump = std::getenv("TESSERA_DUMP_GROUPS")) {
       // Debugging aid: the linked GLSL of each shading group.
@@ -480,10 +492,6 @@ void Renderer::renderWorld(const state::World& world) {
         std::fwrite(src.data(), 1, src.size(), f);
         std::fclose(f);
       }
-    desc.displacementValues = g.displacementValues;
-    desc.surfaceValues = g.surfaceValues;
-    desc.atmosphereValues = g.atmosphereValues;
-    desc.lightValues = lightTypeValues;
     }
     std::vector<uint32_t> spirv = sl::linkGroupSpirv(desc, internFn, &error, &g.queries);
     if (spirv.empty()) {

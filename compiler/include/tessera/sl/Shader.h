@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,10 @@ struct ParamInfo {
 struct InstanceValues {
   std::map<std::string, std::vector<std::string>> strings;
   std::map<std::string, std::vector<float>> floats;
+  // The parameters whose values come from point-block rows on this instance (per-point
+  // primitive variables, output rows): the kernel reads them per point. Every other
+  // parameter is known to be inline or its default, so its decoding is grid-uniform.
+  std::set<std::string> rows;
   // A text that differs exactly when the values differ (group cache keys).
   std::string key() const {
     std::string k;
@@ -67,10 +72,11 @@ struct InstanceValues {
       for (float x : v) k += std::to_string(std::bit_cast<uint32_t>(x)) + ",";
       k += ";";
     }
+    for (const std::string& n : rows) k += "r" + std::to_string(n.size()) + ":" + n + ";";
     return k;
   }
   bool operator==(const InstanceValues& o) const {
-    return strings == o.strings && floats == o.floats;
+    return strings == o.strings && floats == o.floats && rows == o.rows;
   }
 };
 
@@ -145,9 +151,6 @@ struct GroupDesc {
   const CompiledShader* surface = nullptr;
   const CompiledShader* atmosphere = nullptr;
   std::vector<const CompiledShader*> lights;  // TslLight.shaderType = index in this list
-};
-
-// Returns the GLSL source of one compute kernel (local size TSL_MAX_GRID_POINTS, buffers and
   // --- extensions (compiler owner) ---
   // Instance specialisation. Set: the member's specialised parameters (ParamInfo::specialised)
   // are compile-time constants of the kernel (concat/format/match and string comparisons fold,
@@ -157,6 +160,9 @@ struct GroupDesc {
   // lights[i] (may be shorter than lights).
   std::optional<InstanceValues> displacementValues, surfaceValues, atmosphereValues;
   std::vector<std::optional<InstanceValues>> lightValues;
+};
+
+// Returns the GLSL source of one compute kernel (local size TSL_MAX_GRID_POINTS, buffers and
 // push constants of kernels/include/tessera/shading_abi.h) that shades every grid of a batch:
 // displacement, then surface (whose illuminance loops call the lights), then atmosphere,
 // writing P, N, Ci, Oi back to the point blocks. `intern` maps a string to its frame-wide id.
