@@ -479,7 +479,8 @@ class Gen {
         return v->type.arraySize > 0 ? v->glsl + "[" + std::to_string(e) + "]" : v->glsl;
       };
       // A specialised instance says which parameters are bound to rows (InstanceValues::rows).
-      bool bindingKnown = cur_->values != nullptr;
+      // TESSERA_SL_ROW_DECODE=1 keeps the run-time row test everywhere (A/B).
+      bool bindingKnown = cur_->values != nullptr && !std::getenv("TESSERA_SL_ROW_DECODE");
       if (bindingKnown && cur_->values->rows.count(v->name)) {
         for (int e = 0; e < n; ++e) out += ind() + lhs(e) + " = " + loadRow(e) + ";\n";
         --indent_;
