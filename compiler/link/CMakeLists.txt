@@ -10,6 +10,7 @@ add_library(tessera_slc STATIC
   ${PROJECT_SOURCE_DIR}/compiler/codegen/Codegen.cpp
   ${PROJECT_SOURCE_DIR}/compiler/codegen/Queries.cpp
   Link.cpp
+  Opacity.cpp
   Fold.cpp)
 target_include_directories(tessera_slc PUBLIC ${PROJECT_SOURCE_DIR}/compiler/include ${PROJECT_SOURCE_DIR})
 target_link_libraries(tessera_slc PUBLIC tessera_spirv tessera_kernels tessera_slpp)

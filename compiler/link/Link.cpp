@@ -15,6 +15,7 @@
 #include "compiler/frontend/Parser.h"
 #include "compiler/frontend/Sema.h"
 #include "compiler/link/Fold.h"
+#include "compiler/link/Opacity.h"
 #include "compiler/preprocess/Preprocessor.h"
 #include "compiler/spirv/GlslToSpirv.h"
 #include "tessera/sl/Shader.h"
@@ -138,6 +139,7 @@ struct Role {
 
 std::string link(const GroupDesc& group, const std::function<uint32_t(const std::string&)>& intern,
                  std::vector<Diagnostic>* diagsOut, GroupQueries* queries = nullptr) {
+  if (queries) *queries = {};
   std::vector<std::unique_ptr<Analysed>> keep;
   std::vector<std::unique_ptr<GroupMember>> members;
   GroupInput in;
@@ -277,6 +279,7 @@ std::unique_ptr<CompiledShader> compileSource(const std::string& source, const s
   cs->usesDerivatives = false;
   for (auto& f : a->module.funcs) cs->usesDerivatives |= f->usesDeriv;
   cs->isNonAmbientLight = sh->hasIlluminateOrSolar;
+  cs->opacityIsOs = opacityIsOs(a->module);
   std::set<std::string> strs;
   for (FuncDecl* f : a->module.topLevel) {
     collectStrings(f->body.get(), strs);
@@ -572,7 +575,8 @@ bool writeCompiledShader(const CompiledShader& s, const std::string& path, std::
   o.append(reinterpret_cast<const char*>(s.spirv.data()), s.spirv.size() * 4);
   put32(o, uint32_t(s.stringLiterals.size()));
   for (auto& str : s.stringLiterals) putStr(o, str);
-  put32(o, (s.usesDerivatives ? 1u : 0u) | (s.isNonAmbientLight ? 2u : 0u));
+  put32(o, (s.usesDerivatives ? 1u : 0u) | (s.isNonAmbientLight ? 2u : 0u) |
+               (s.opacityIsOs ? 4u : 0u));
   putStr(o, s.preprocessedSource);
   put64(o, s.sourceHash);
   // Written to a temporary and renamed, so a reader never sees half a file.
@@ -655,6 +659,7 @@ std::unique_ptr<CompiledShader> readCompiledShader(const std::string& path, std:
   uint32_t fl = r.u32();
   s->usesDerivatives = fl & 1;
   s->isNonAmbientLight = fl & 2;
+  s->opacityIsOs = fl & 4;  // files written before the flag: not proven, false
   s->preprocessedSource = r.str();
   s->sourceHash = r.u64();
   if (r.bad) {

@@ -61,6 +61,9 @@ struct Primitive {
   std::vector<PrimVar> primvars;             // every primitive variable of the request
   bool hasN = false;                         // an "N" primvar replaces the geometric normal
   bool flipNormals = false;                  // orientation is right-handed (see GraphicsState)
+  // Set by the frame loop: shading leaves Oi = Os = 1 everywhere (the split may then skip what
+  // the front of a closed surface hides).
+  bool opaque = false;
   std::shared_ptr<const state::Attributes> attributes;
   rib::SourceLoc loc;
   std::string requestName;

@@ -88,21 +88,16 @@ void estimateRates(const state::Camera& cam, const Net& n, double side, double* 
   *mv = lv / side;
 }
 
-// Whether the hider would drop every micropolygon of the sub-patch as back-facing: one-sided
-// (Sides 1), undisplaced quadrics only, and only when provably so. The natural normals
-// dPdu x dPdv of a 5x5 net (as the dice kernel computes them, flipped for TSL_GRID_FLIP_NORMALS)
-// give a cone (axis, half-angle padded by the largest angle between neighbouring net normals, for
-// the surface between net points); the patch faces away when every direction from the eye to
-// its padded bound lies within 90 degrees minus that half-angle of the axis. The set of such
-// directions is a convex cone, so checking the bound's 8 corners covers the whole box.
-bool provablyBackFacing(const Primitive& prim, const state::Camera& cam, const Bound& b, double u0,
-                        double u1, double v0, double v1) {
-  if (prim.family != Family::Quadric || !prim.attributes || prim.attributes->sides != 1 ||
-      prim.attributes->displacement)
-    return false;
+// Whether every point of the sub-patch faces away from the eye, for normals sign * (dPdu x dPdv)
+// in camera space: the natural normals of a 5x5 net give a cone (axis, half-angle padded by the
+// largest angle between neighbouring net normals, for the surface between net points); the
+// patch faces away when every direction from the eye to its padded bound lies within 90
+// degrees minus that half-angle of the axis. The set of such directions is a convex cone, so
+// checking the bound's 8 corners covers the whole box.
+bool facesAway(const Primitive& prim, const state::Camera& cam, const Bound& b, double u0,
+               double u1, double v0, double v1, double sign) {
   Vec3 n[kNet][kNet];
   Vec3 axis(0, 0, 0);
-  double sign = prim.flipNormals ? -1.0 : 1.0;
   for (int j = 0; j < kNet; ++j)
     for (int i = 0; i < kNet; ++i) {
       double u = u0 + (u1 - u0) * i / (kNet - 1), v = v0 + (v1 - v0) * j / (kNet - 1);
@@ -141,6 +136,49 @@ bool provablyBackFacing(const Primitive& prim, const state::Camera& cam, const B
     if (!(dot(axis, c) > s * length(c))) return false;
   }
   return true;
+}
+
+// A full sphere or torus (a closed surface whose object-space dPdu x dPdv points outwards)
+// with the eye outside the solid it bounds. There, every point whose outward normal faces away
+// from the eye lies behind a front-facing point of the same surface: the ray from the eye
+// leaves the solid there, so it entered it before.
+bool closedWithEyeOutside(const Primitive& prim, const state::Camera& cam) {
+  if (prim.family != Family::Quadric) return false;
+  const auto& q = prim.quadricParams;
+  Vec3 eye(0, 0, 0);
+  if (!cam.orthographic) eye = prim.objectToCamera.inverse().transformPoint(Vec3(0, 0, 0));
+  if (prim.quadric == QuadricType::Sphere) {
+    double r = q[0];
+    if (!(r > 0 && q[1] <= -r && q[2] >= r && q[3] >= 360)) return false;
+    return cam.orthographic || length(eye) > r * (1 + 1e-3);
+  }
+  if (prim.quadric == QuadricType::Torus) {
+    double R = q[0], r = q[1];
+    if (!(r > 0 && R > r && q[3] - q[2] >= 360 && q[4] >= 360)) return false;
+    double d = std::hypot(std::hypot(eye.x, eye.y) - R, eye.z);
+    return cam.orthographic || d > r * (1 + 1e-3);
+  }
+  return false;
+}
+
+// Whether the hider would drop, or never see, every micropolygon of the sub-patch, on
+// undisplaced quadrics, only when provably so: one-sided (Sides 1) patches that face away, and
+// on opaque closed surfaces seen from outside (Primitive::opaque: known before
+// shading), the patches that face away from the eye whatever the Sides, hidden by the front.
+bool provablyBackFacing(const Primitive& prim, const state::Camera& cam, const Bound& b, double u0,
+                        double u1, double v0, double v1) {
+  if (prim.family != Family::Quadric || !prim.attributes || prim.attributes->displacement)
+    return false;
+  if (prim.attributes->sides == 1 &&
+      facesAway(prim, cam, b, u0, u1, v0, v1, prim.flipNormals ? -1.0 : 1.0))
+    return true;
+  if (!prim.opaque || !closedWithEyeOutside(prim, cam)) return false;
+  // Outward in camera space: the object-space normal, flipped by a mirroring transform.
+  const Matrix& m = prim.objectToCamera;
+  double det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+               m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+               m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+  return facesAway(prim, cam, b, u0, u1, v0, v1, det < 0 ? -1.0 : 1.0);
 }
 }  // namespace
 

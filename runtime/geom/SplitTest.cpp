@@ -167,19 +167,22 @@ struct SphereSplit {
 };
 
 // The bench sphere (bench/sphere_1920x1080.rib): radius 1, 5 units away, fov 30.
-SphereSplit splitBenchSphere(int sides, bool reverse) {
+SphereSplit splitBenchSphere(int sides, bool reverse, bool opaque = false, double distance = 5,
+                             float zmax = 1, bool displaced = false) {
   state::Camera cam = perspectiveCamera(1920, 1080, 30);
-  state::GeometryItem g = item("Sphere", {1, -1, 1, 360});
+  state::GeometryItem g = item("Sphere", {1, -1, zmax, 360});
   auto attrs = std::make_shared<state::Attributes>();
   attrs->sides = sides;
   attrs->orientationRH = reverse;
+  if (displaced) attrs->displacement = std::make_shared<state::ShaderInstance>();
   g.attributes = attrs;
-  g.objectToCamera = Matrix::translate(0, 0, 5);
+  g.objectToCamera = Matrix::translate(0, 0, distance);
   std::vector<Primitive> prims;
   std::string err;
   EXPECT_TRUE(buildPrimitives(g, &prims, &err)) << err;
   SphereSplit r;
   r.prim = prims.at(0);
+  r.prim.opaque = opaque;  // what the frame loop sets when the shaders leave Oi = Os = 1
   splitPrimitive(r.prim, 0, cam, SplitOptions{}, &r.grids, &r.stats);
   return r;
 }
@@ -224,6 +227,41 @@ TEST(Split, OneSidedBackFacingGridsAreCulledOnlyWhenWhollyAway) {
     // Most of the hidden half goes (all but the tiles at the poles and along the silhouette).
     EXPECT_LT(double(micropolygons(one.grids)), 0.65 * double(micropolygons(two.grids)));
   }
+}
+
+TEST(Split, OpaqueClosedSphereLosesItsHiddenHalfWhateverTheSides) {
+  for (bool reverse : {false, true}) {
+    SphereSplit all = splitBenchSphere(2, reverse), opaque = splitBenchSphere(2, reverse, true);
+    EXPECT_EQ(all.stats.backFacing, 0u);
+    EXPECT_GT(opaque.stats.backFacing, 0u);
+    auto same = [](const GridDesc& a, const GridDesc& b) {
+      return a.u0 == b.u0 && a.u1 == b.u1 && a.v0 == b.v0 && a.v1 == b.v1 && a.nu == b.nu &&
+             a.nv == b.nv;
+    };
+    size_t dropped = 0;
+    for (const GridDesc& d : all.grids) {
+      bool kept = false;
+      for (const GridDesc& e : opaque.grids) kept = kept || same(d, e);
+      if (kept) continue;
+      ++dropped;
+      // Every dropped grid lies where the outward normal (the object-space dPdu x dPdv, whatever
+      // the Orientation) faces away from the eye: behind the sphere's own front.
+      for (int j = 0; j <= 16; ++j)
+        for (int i = 0; i <= 16; ++i) {
+          Vec3 P;
+          Vec3 n = cameraNg(all.prim, d.u0 + (d.u1 - d.u0) * i / 16.0,
+                            d.v0 + (d.v1 - d.v0) * j / 16.0, &P);
+          EXPECT_GT(dot(n, P), 0) << "grid u " << d.u0 << ".." << d.u1 << " v " << d.v0 << ".."
+                                  << d.v1;
+        }
+    }
+    EXPECT_EQ(dropped + opaque.grids.size(), all.grids.size());
+    EXPECT_LT(double(micropolygons(opaque.grids)), 0.65 * double(micropolygons(all.grids)));
+  }
+  // Nothing is proven hidden when the eye is inside, the sphere is open, or it is displaced.
+  EXPECT_EQ(splitBenchSphere(2, false, true, 0.5).stats.backFacing, 0u);
+  EXPECT_EQ(splitBenchSphere(2, false, true, 5, 0.9f).stats.backFacing, 0u);
+  EXPECT_EQ(splitBenchSphere(2, false, true, 5, 1, true).stats.backFacing, 0u);
 }
 
 TEST(Split, OneSidedSphereMicropolygonsTrackProjectedArea) {

@@ -438,6 +438,9 @@ void Renderer::renderWorld(const state::World& world) {
       }
       r.numRows = rows;
       r.primBase = geom::packPrimitive(p, bindings, &fr.prims.w);
+      // Opaque before shading: the shaders leave Oi = Os, and Os is 1 (closed-surface culling).
+      p.opaque = surf->opacityIsOs && (!atm || atm->opacityIsOs) && !p.primvar("Os") &&
+                 a.opacity == std::array<float, 3>{1, 1, 1};
       r.prim = std::move(p);
       prims.push_back(std::move(r));
     }

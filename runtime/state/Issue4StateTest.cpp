@@ -140,7 +140,8 @@ TEST(Objects, DefinitionIsNotRenderedAndTransformIsRestored) {
       "ObjectEnd Sphere 1 -1 1 360 WorldEnd");
   ASSERT_EQ(r.world().geometry.size(), 1u);
   expectNear(r.world().geometry[0].objectToCamera.transformPoint({0, 0, 0}), {0, 0, 3});
-  EXPECT_EQ(r.gs.objects().count("tree"), 1u);
+  // Defined inside the world: gone with its WorldEnd (RISpec object scoping).
+  EXPECT_EQ(r.gs.objects().count("tree"), 0u);
 }
 
 TEST(Objects, BasisInsideTheObjectTravelsWithIt) {

@@ -3,7 +3,8 @@
 # generated kernels on a grid (operators, derivatives, masking, message passing).
 include(GoogleTest)
 set(seed_dir ${PROJECT_SOURCE_DIR}/../shared/seed)
-add_executable(tessera_sl_tests StandardShadersTest.cpp FrontEndTest.cpp ConformanceTest.cpp)
+add_executable(tessera_sl_tests StandardShadersTest.cpp FrontEndTest.cpp ConformanceTest.cpp
+               OpacityTest.cpp)
 target_link_libraries(tessera_sl_tests PRIVATE tessera_slc GTest::gtest_main)
 target_compile_definitions(tessera_sl_tests PRIVATE
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TESSERA_SEED_DIR="${seed_dir}")
@@ -20,5 +21,11 @@ if(TARGET tessera_vk_testing)
   target_link_libraries(tessera_sl_strings_tests PRIVATE tessera_shade tessera_vk_testing
                         GTest::gtest_main)
   gtest_discover_tests(tessera_sl_strings_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "sl."
+                       PROPERTIES ENVIRONMENT "TESSERA_VALIDATION=1")
+  # filterstep() parameter lists, against integrals of the filters.
+  add_executable(tessera_sl_filterstep_tests FilterstepParamsTest.cpp)
+  target_link_libraries(tessera_sl_filterstep_tests PRIVATE tessera_shade tessera_vk_testing
+                        GTest::gtest_main)
+  gtest_discover_tests(tessera_sl_filterstep_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "sl."
                        PROPERTIES ENVIRONMENT "TESSERA_VALIDATION=1")
 endif()

@@ -105,6 +105,9 @@ struct CompiledShader {
   // Light shaders: true when the shader has illuminate/solar (else it is an ambient light:
   // only ambient() sees it).
   bool isNonAmbientLight = false;
+  // No code path changes Oi to anything but Os (every assignment is `Oi = Os`): with Os = 1
+  // the shaded surface is opaque, known before shading (closed-surface culling in the split).
+  bool opacityIsOs = false;
 };
 
 struct Diagnostic {
