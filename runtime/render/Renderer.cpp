@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <future>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -283,6 +284,30 @@ void Renderer::renderWorld(const state::World& world) {
   st.device = ctx_.deviceName();
   const state::Options& opt = world.options;
   state::Camera cam = state::Camera::fromOptions(opt);
+  hider::HiderOptions ho;
+  ho.xres = opt.xres;
+  ho.yres = opt.yres;
+  ho.cropX0 = cam.cropX0;
+  ho.cropX1 = cam.cropX1;
+  ho.cropY0 = cam.cropY0;
+  ho.cropY1 = cam.cropY1;
+  ho.xsamples = std::max(1, int(std::lround(opt.xsamples)));
+  ho.ysamples = std::max(1, int(std::lround(opt.ysamples)));
+  ho.filter = opt.filter;
+  ho.xwidth = opt.filterWidth[0];
+  ho.ywidth = opt.filterWidth[1];
+  ho.seed = uint32_t(world.frameNumber);
+  ho.camera.cameraToRaster = cam.rasterMatrixColumnForm();
+  ho.camera.orthographic = cam.orthographic;
+  ho.camera.nearClip = float(cam.nearClip);
+  ho.camera.farClip = float(std::min(cam.farClip, 1e30));
+  // The hider's kernels (and below, the dice kernels) are built on other threads while this one
+  // prepares, splits and links the shading groups: pipeline creation is most of a small
+  // frame's time on lavapipe (spirv -> NIR -> LLVM), and the driver builds in parallel.
+  std::future<std::unique_ptr<hider::Hider>> hiderReady =
+      std::async(std::launch::async, [this, ho] { return hider::Hider::create(ctx_, ho); });
+  geom::DiceKernels dicer(ctx_);
+  std::future<void> dicerReady;
   std::vector<std::string> dirs = library_.searchDirs(opt.shaderPath, world.sourceFile);
   Frame fr;
   fr.intern("");
@@ -448,6 +473,14 @@ void Renderer::renderWorld(const state::World& world) {
   st.primitives = prims.size();
   st.hostMs["prepare"] += msSince(t0);
 
+  {
+    std::array<bool, geom::kNumFamilies> families{};
+    for (const PrimRecord& r : prims) families[size_t(r.prim.family)] = true;
+    dicerReady = std::async(std::launch::async, [&dicer, families] {
+      for (int f = 0; f < geom::kNumFamilies; ++f)
+        if (families[size_t(f)]) dicer.pipeline(geom::Family(f));
+    });
+  }
   // ---- Split ----
   t0 = Clock::now();
   std::vector<GridRec> grids;
@@ -567,28 +600,12 @@ void Renderer::renderWorld(const state::World& world) {
   vk::Buffer msgBuf = msgW.upload(ctx_, "messages");
   vk::Buffer primBuf = fr.prims.upload(ctx_, "prims");
 
-  hider::HiderOptions ho;
-  ho.xres = opt.xres;
-  ho.yres = opt.yres;
-  ho.cropX0 = cam.cropX0;
-  ho.cropX1 = cam.cropX1;
-  ho.cropY0 = cam.cropY0;
-  ho.cropY1 = cam.cropY1;
-  ho.xsamples = std::max(1, int(std::lround(opt.xsamples)));
-  ho.ysamples = std::max(1, int(std::lround(opt.ysamples)));
-  ho.filter = opt.filter;
-  ho.xwidth = opt.filterWidth[0];
-  ho.ywidth = opt.filterWidth[1];
-  ho.seed = uint32_t(world.frameNumber);
-  ho.camera.cameraToRaster = cam.rasterMatrixColumnForm();
-  ho.camera.orthographic = cam.orthographic;
-  ho.camera.nearClip = float(cam.nearClip);
-  ho.camera.farClip = float(std::min(cam.farClip, 1e30));
-  std::unique_ptr<hider::Hider> hider = hider::Hider::create(ctx_, ho);
+  // Built on another thread since the frame began (see hiderReady).
+  std::unique_ptr<hider::Hider> hider = hiderReady.get();
+  dicerReady.get();
   st.hostMs["setup"] += msSince(t0);
 
   // ---- Batches: dice -> shade -> hide ----
-  geom::DiceKernels dicer(ctx_);
   size_t maxPointBytes = std::min(options_.maxBatchPointBytes, ctx_.maxStorageBufferRange());
   uint32_t maxGrids = std::min<uint32_t>(options_.maxBatchGrids, ctx_.maxWorkGroupCount(0));
   vk::Buffer pointsBuf, gridBuf, diceBuf;
