@@ -1295,8 +1295,49 @@ class Checker {
     }
   }
 
+  // filterstep(edge, s [, s1], "filter", name, "width", w): the parameter list of the RISpec
+  // and PRMan (filters box, triangle, catmull-rom, gaussian; width scales the filter).
+  void checkFilterstep(Expr* e) {
+    checkArgs(e);
+    size_t positional = e->args.size() >= 3 && !e->args[2]->type.is(TypeKind::String) ? 3 : 2;
+    if (e->args.size() < 2) {
+      d_.error(e->loc, "filterstep() takes (edge, s [, s1] [, \"name\", value ...]), not " +
+                           std::to_string(e->args.size()) + " argument(s)");
+    }
+    for (size_t i = 0; i < positional && i < e->args.size(); ++i)
+      expectArg(e, i, Type(TypeKind::Float), "a float");
+    checkParamList(e, positional);
+    for (size_t i = positional; i + 1 < e->args.size(); i += 2) {
+      Expr* n = e->args[i].get();
+      Expr* v = e->args[i + 1].get();
+      if (n->kind != ExprKind::String) continue;
+      if (n->text == "filter") {
+        if (!v->type.is(TypeKind::String))
+          d_.error(v->loc, "filterstep() parameter \"filter\" takes a filter name, not " +
+                               typeName(v->type));
+        else if (v->varying)
+          d_.error(v->loc, "filterstep() parameter \"filter\" must be uniform");
+      } else if (n->text == "width" || n->text == "swidth" || n->text == "twidth") {
+        if (argScore(v->type, Type(TypeKind::Float)) < 0)
+          d_.error(v->loc, "filterstep() parameter \"" + n->text + "\" takes a float, not " +
+                               typeName(v->type));
+      }
+    }
+    const auto& ids = builtinOverloads("filterstep");
+    for (int id : ids)
+      if (builtinTable()[id].args.size() == positional) e->builtin = id;
+    e->type = Type(TypeKind::Float);
+    e->varying = anyVarying(e);
+    if (positional == 2) e->usesDeriv = true;  // the filter width comes from Du/Dv of s
+  }
+
   void checkBuiltin(Expr* e, const Type& expected) {
     const std::string& name = e->text;
+    if (name == "filterstep" && e->args.size() != 2 &&
+        !(e->args.size() == 3 && e->args[2]->kind != ExprKind::String)) {
+      checkFilterstep(e);
+      return;
+    }
     const auto& ids = builtinOverloads(name);
     const auto& tab = builtinTable();
     const BuiltinOverload& first = tab[ids[0]];

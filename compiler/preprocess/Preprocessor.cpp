@@ -919,6 +919,9 @@ class Preprocessor {
       auto rest = restOfLine();
       if (!rest.empty() && rest[0].text == "once") {
         if (!cur().canonical.empty()) once_.insert(cur().canonical);
+      } else if (rest.empty() || rest[0].text == "nolint") {
+        // PRMan's shader compiler knows #pragma nolint (no lint warnings for the next line);
+        // Tessera has no lint, so it is accepted silently, like an empty #pragma.
       } else {
         std::string text;
         for (const auto& t : rest) text += (text.empty() ? "" : " ") + t.text;

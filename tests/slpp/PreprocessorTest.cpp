@@ -365,9 +365,13 @@ TEST(Preprocessor, RedefinitionWarns) {
 }
 
 TEST(Preprocessor, PragmaErrorWarning) {
-  auto r = pp("#pragma nolint\n#warning careful\nx\n");
+  auto r = pp("#pragma nolint\n#warning careful\nx\n#pragma\n#pragma frobnicate 3\n");
   EXPECT_TRUE(r.ok);
-  EXPECT_TRUE(hasMessage(r, "unknown pragma", 1, Diagnostic::Severity::Warning));
+  // PRMan's #pragma nolint (and an empty #pragma) are silent; unknown pragmas still warn.
+  EXPECT_FALSE(hasMessage(r, "pragma", 1, Diagnostic::Severity::Warning));
+  EXPECT_FALSE(hasMessage(r, "pragma", 4, Diagnostic::Severity::Warning));
+  EXPECT_TRUE(hasMessage(r, "unknown pragma ignored: #pragma frobnicate 3", 5,
+                         Diagnostic::Severity::Warning));
   EXPECT_TRUE(hasMessage(r, "#warning careful", 2, Diagnostic::Severity::Warning));
   EXPECT_EQ(tokens(r), "x");
   r = pp("\n#error \"need\" BMRT\n");
