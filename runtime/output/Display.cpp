@@ -80,7 +80,8 @@ namespace {
 
 struct DisplayModule {
   TesseraDisplayWriteFn write = nullptr;
-  std::string error;  // why it could not be loaded
+  TesseraImageHeaderFn header = nullptr;  // optional
+  std::string error;                      // why it could not be loaded
 };
 
 DisplayModule loadDisplayModule(const std::string& path) {
@@ -96,6 +97,7 @@ DisplayModule loadDisplayModule(const std::string& path) {
   auto version =
       reinterpret_cast<TesseraDisplayAbiVersionFn>(::dlsym(handle, TESSERA_DISPLAY_ABI_SYMBOL));
   m.write = reinterpret_cast<TesseraDisplayWriteFn>(::dlsym(handle, TESSERA_DISPLAY_WRITE_SYMBOL));
+  m.header = reinterpret_cast<TesseraImageHeaderFn>(::dlsym(handle, TESSERA_IMAGE_HEADER_SYMBOL));
   if (!version || !m.write) {
     m.write = nullptr;
     m.error = "display module " + path + " lacks " + TESSERA_DISPLAY_WRITE_SYMBOL + " or " +
@@ -150,6 +152,29 @@ std::string findDisplayModule(const std::string& type) {
     for (const std::string& name : {"tessera_display_" + type + ".so", type + ".so"})
       if (isRegularFile(fs::path(d) / name)) return (fs::path(d) / name).string();
   return {};
+}
+
+bool readImageHeader(const std::string& path, ImageHeader* header, std::string* error) {
+  const DisplayModule& m = startModuleLoad(displayModulePath("openexr")).get();
+  if (!m.write || !m.header) {
+    if (error) *error = m.error.empty() ? "the image module cannot read headers" : m.error;
+    return false;
+  }
+  TesseraImageHeader h{};
+  char why[1024] = {0};
+  if (m.header(path.c_str(), &h, why, sizeof why) != 0) {
+    if (error) *error = why[0] ? why : "cannot read the image header";
+    return false;
+  }
+  header->width = h.width;
+  header->height = h.height;
+  header->channels = h.channels;
+  header->textureFormat = h.textureFormat;
+  header->hasWorldToCamera = h.hasWorldToCamera != 0;
+  header->hasWorldToScreen = h.hasWorldToScreen != 0;
+  std::memcpy(header->worldToCamera, h.worldToCamera, sizeof h.worldToCamera);
+  std::memcpy(header->worldToScreen, h.worldToScreen, sizeof h.worldToScreen);
+  return true;
 }
 
 void preloadDisplayModule(const std::string& type) {

@@ -67,6 +67,16 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec);
 // OpenImageIO's libraries in the background holds the dynamic loader's lock, which stalls
 // lavapipe's threads: preload only where the load would otherwise follow the render.)
 void preloadDisplayModule(const std::string& type);
+
+// The header of an image file, read through the OpenImageIO module (loaded on first use).
+// Returns false and sets *error when the module or the file cannot be read.
+struct ImageHeader {
+  int width = 0, height = 0, channels = 0;
+  std::string textureFormat;  // maketx's "textureformat", or ""
+  bool hasWorldToCamera = false, hasWorldToScreen = false;
+  float worldToCamera[16] = {}, worldToScreen[16] = {};
+};
+bool readImageHeader(const std::string& path, ImageHeader* header, std::string* error);
 std::string displayModulePath(const std::string& type);
 
 // Option "searchpath" "display" (as directories): before the built-in writers, writeDisplay()

@@ -35,7 +35,18 @@ typedef int (*TesseraDisplayWriteFn)(const TesseraDisplayImage* image, char* err
                                      size_t errorSize);
 typedef int (*TesseraDisplayAbiVersionFn)(void);
 
+// Optional: the header of an image file (textureinfo()), from modules that read images.
+typedef struct TesseraImageHeader {
+  int width, height, channels;
+  char textureFormat[64];  // maketx's "textureformat" ("Plain Texture", "Shadow", ...) or ""
+  int hasWorldToCamera, hasWorldToScreen;
+  float worldToCamera[16], worldToScreen[16];  // as stored (row-major, row vectors)
+} TesseraImageHeader;
+typedef int (*TesseraImageHeaderFn)(const char* path, TesseraImageHeader* header, char* error,
+                                    size_t errorSize);
+
 #define TESSERA_DISPLAY_WRITE_SYMBOL "tessera_display_write"
+#define TESSERA_IMAGE_HEADER_SYMBOL "tessera_image_header"
 #define TESSERA_DISPLAY_ABI_SYMBOL "tessera_display_abi_version"
 
 #ifdef __cplusplus

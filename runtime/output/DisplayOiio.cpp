@@ -1,5 +1,6 @@
 // tessera_display_oiio.so: the display module that writes image files through OpenImageIO
-// (see DisplayModule.h). Only this module links OpenImageIO.
+// (see DisplayModule.h), and reads image headers for textureinfo(). Only this module links
+// OpenImageIO, so that only renders that need it pay for loading its libraries.
 #include <OpenImageIO/imageio.h>
 
 #include <cstdio>
@@ -57,6 +58,29 @@ extern "C" __attribute__((visibility("default"))) int tessera_display_write(
       return failWith(why, error, errorSize);
     }
     if (!out->close()) return failWith(out->geterror(), error, errorSize);
+    return 0;
+  } catch (const std::exception& e) {
+    return failWith(std::string("OpenImageIO: ") + e.what(), error, errorSize);
+  }
+}
+
+extern "C" __attribute__((visibility("default"))) int tessera_image_header(
+    const char* path, TesseraImageHeader* header, char* error, size_t errorSize) {
+  try {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) return failWith(OIIO::geterror(), error, errorSize);
+    const OIIO::ImageSpec& spec = in->spec();
+    *header = TesseraImageHeader{};
+    header->width = spec.width;
+    header->height = spec.height;
+    header->channels = spec.nchannels;
+    std::snprintf(header->textureFormat, sizeof header->textureFormat, "%s",
+                  spec.get_string_attribute("textureformat").c_str());
+    header->hasWorldToCamera =
+        spec.getattribute("worldtocamera", OIIO::TypeMatrix, header->worldToCamera);
+    header->hasWorldToScreen =
+        spec.getattribute("worldtoscreen", OIIO::TypeMatrix, header->worldToScreen);
+    in->close();
     return 0;
   } catch (const std::exception& e) {
     return failWith(std::string("OpenImageIO: ") + e.what(), error, errorSize);

@@ -13,7 +13,8 @@ target_include_directories(tessera_hostqueries PUBLIC ${PROJECT_SOURCE_DIR}
                                                       ${PROJECT_SOURCE_DIR}/ribtools/include
                                                       ${PROJECT_SOURCE_DIR}/kernels/include
                                                       ${PROJECT_SOURCE_DIR}/compiler/include)
-target_link_libraries(tessera_hostqueries PUBLIC tessera_slc PRIVATE tessera_oiio)
+# textureinfo() reads headers through the OpenImageIO display module (loaded on first use).
+target_link_libraries(tessera_hostqueries PUBLIC tessera_slc PRIVATE tessera_output)
 target_compile_definitions(tessera_hostqueries PRIVATE
   TESSERA_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(tessera_runtime PUBLIC tessera_hostqueries)

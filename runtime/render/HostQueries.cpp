@@ -1,9 +1,8 @@
 #include "runtime/render/HostQueries.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <cstring>
 
+#include "runtime/output/Display.h"
 #include "runtime/state/GraphicsState.h"
 #include "tessera/rib/Request.h"
 #include "tessera/shading_abi.h"
@@ -180,35 +179,35 @@ const QueryValues* TextureInfoCache::find(const std::string& name) {
     warnings_.push_back("textureinfo(): texture \"" + name + "\" not found");
     return nullptr;
   }
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    warnings_.push_back("textureinfo(): cannot read texture \"" + path + "\": " + OIIO::geterror());
+  // Through the OpenImageIO module, loaded on first use: linking OpenImageIO here put its 261
+  // libraries on the start-up path of every render (runtime/output/DisplayTiff.cpp).
+  output::ImageHeader spec;
+  std::string why;
+  if (!output::readImageHeader(path, &spec, &why)) {
+    warnings_.push_back("textureinfo(): cannot read texture \"" + path + "\": " + why);
     return nullptr;
   }
-  const OIIO::ImageSpec& spec = in->spec();
   QueryValues m;
   m["resolution"] = floats({float(spec.width), float(spec.height)});
-  m["channels"] = floats({float(spec.nchannels)});
+  m["channels"] = floats({float(spec.channels)});
   // maketx's "textureformat": "Plain Texture", "Shadow", "CubeFace Shadow", "LatLong
   // Environment", "CubeFace Environment", "Volume Texture".
-  std::string format = spec.get_string_attribute("textureformat");
+  const std::string& format = spec.textureFormat;
   m["type"] = text(format.find("Shadow") != std::string::npos        ? "shadow"
                    : format.find("Environment") != std::string::npos ? "environment"
                                                                      : "texture");
-  float mat[16];
-  if (spec.getattribute("worldtocamera", OIIO::TypeMatrix, mat)) {
+  if (spec.hasWorldToCamera) {
     QueryValue v;
     v.type = BaseType::Matrix;
-    v.floats = multiply(currentToWorld_, mat);
+    v.floats = multiply(currentToWorld_, spec.worldToCamera);
     m["viewingmatrix"] = v;
   }
-  if (spec.getattribute("worldtoscreen", OIIO::TypeMatrix, mat)) {
+  if (spec.hasWorldToScreen) {
     QueryValue v;
     v.type = BaseType::Matrix;
-    v.floats = multiply(currentToWorld_, mat);
+    v.floats = multiply(currentToWorld_, spec.worldToScreen);
     m["projectionmatrix"] = v;
   }
-  in->close();
   entry = std::move(m);
   return &*entry;
 }
