@@ -7,6 +7,7 @@
 #   bench/run.sh [build-dir]        (default: build)
 # Targets on the 2-core CI machine with lavapipe: 0.3 s / 0.5 s / 0.8 s wall, shading >= 30% of
 # the bare kernel.
+# Compile times of the seed shaders (SL -> SPIR-V, pipeline creation): bench/compile_times.sh.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="$(cd "${1:-$here/../build}" && pwd)"
