@@ -101,13 +101,22 @@ bool facesAway(const Primitive& prim, const state::Camera& cam, const Bound& b, 
   for (int j = 0; j < kNet; ++j)
     for (int i = 0; i < kNet; ++i) {
       double u = u0 + (u1 - u0) * i / (kNet - 1), v = v0 + (v1 - v0) * j / (kNet - 1);
-      Vec3 P, du, dv;
-      evalQuadric(prim.quadric, prim.quadricParams, u, v, &P, &du, &dv);
-      Vec3 ng =
-          cross(prim.objectToCamera.transformVector(du), prim.objectToCamera.transformVector(dv)) *
-          sign;
-      double len = length(ng);
-      // Poles, apex, collapsed edges: the normal is unknown there, so nothing is proven.
+      Vec3 P, du, dv, ng;
+      double len = 0;
+      // Where a derivative vanishes (poles, apex) the normal is the limit of its neighbours':
+      // take it a little way into the patch, as the dice kernel does. The cone's padding by
+      // the step between net normals covers the difference.
+      for (int attempt = 0; attempt < 2; ++attempt) {
+        double eu = attempt ? (u < 0.5 * (u0 + u1) ? 1 : -1) * 1e-3 * (u1 - u0) : 0;
+        double ev = attempt ? (v < 0.5 * (v0 + v1) ? 1 : -1) * 1e-3 * (v1 - v0) : 0;
+        evalQuadric(prim.quadric, prim.quadricParams, u + eu, v + ev, &P, &du, &dv);
+        ng = cross(prim.objectToCamera.transformVector(du),
+                   prim.objectToCamera.transformVector(dv)) *
+             sign;
+        len = length(ng);
+        if (len > 1e-12 * (dot(du, du) + dot(dv, dv))) break;
+      }
+      // Collapsed edges: the normal is unknown there, so nothing is proven.
       if (!(len > 1e-12 * (dot(du, du) + dot(dv, dv)))) return false;
       n[j][i] = ng * (1.0 / len);
       axis = axis + n[j][i];
