@@ -360,7 +360,8 @@ void Renderer::renderWorld(const state::World& world) {
     std::vector<geom::RowBinding> noBindings;
     uint32_t rows = 0;
     uint32_t block = fr.paramBlock(*s, l.shader.get(), nullptr, &noRows, &noBindings, &rows);
-    std::optional<sl::InstanceValues> values = fr.instanceValues(*s, l.shader.get(), nullptr, block);
+    std::optional<sl::InstanceValues> values =
+        fr.instanceValues(*s, l.shader.get(), nullptr, block);
     uint32_t type = 0;
     while (type < lightTypes.size() && !(lightTypes[type] == s && lightTypeValues[type] == values))
       ++type;
@@ -522,7 +523,9 @@ void Renderer::renderWorld(const state::World& world) {
     std::string error;
     if (const char* dump = std::getenv("TESSERA_DUMP_GROUPS")) {
       // Debugging aid: the linked GLSL of each shading group.
-      std::string path = std::string(dump) + "/group_" + g.surface->name + ".glsl";
+      // Groups of one surface specialised differently: the later ones get their index.
+      std::string path = std::string(dump) + "/group_" + g.surface->name +
+                         (gi ? "_" + std::to_string(gi) : std::string()) + ".glsl";
       if (FILE* f = std::fopen(path.c_str(), "w")) {
         std::string src = sl::linkGroup(desc, internFn);
         std::fwrite(src.data(), 1, src.size(), f);
