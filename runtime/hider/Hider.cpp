@@ -97,8 +97,12 @@ class HiderImpl final : public Hider {
     scanAdd_ = kernel(ctx_, "hide/scan_add.comp", "", 2, sizeof(ScanPush));
     rowOffsets_ = kernel(ctx_, "hide/row_offsets.comp", "", 2, sizeof(RowPush));
     scatter_ = kernel(ctx_, "hide/scatter.comp", "", 4, sizeof(ScatterPush));
-    sample_ = kernel(ctx_, "hide/sample.comp", layersDef, 9, sizeof(SamplePush));
     const int spp = opt_.xsamples * opt_.ysamples;
+    // The per-sample compositor is built when a frame has transparent candidates (or the
+    // pixel path cannot take the sample count): its pipeline is the costliest of the hider's
+    // (~50-100 ms on lavapipe) and opaque frames never run it.
+    sampleDefines_ = layersDef;
+    if (spp > kMaxPixelPathSamples) sampleKernel();
     if (spp <= kMaxPixelPathSamples)
       samplePixel_ = kernel(ctx_, "hide/sample_pixel.comp",
                             "#define XS " + std::to_string(opt_.xsamples) + "u\n#define YS " +
@@ -282,7 +286,7 @@ class HiderImpl final : public Hider {
         smp.onlyTransparent = 1;
       }
       if (!samplePixel_ || anyTransparent)
-        dispatch2D(*cmd, *sample_, smb, &smp, sizeof(smp), ceilDiv(bandPixels * spp, 64));
+        dispatch2D(*cmd, sampleKernel(), smb, &smp, sizeof(smp), ceilDiv(bandPixels * spp, 64));
       cmd->endPass();
       cmd->barrier();
       cmd->beginPass("filter");
@@ -392,6 +396,11 @@ class HiderImpl final : public Hider {
   int regionX0_ = 0, regionY0_ = 0, regionW_ = 0, regionH_ = 0;
   size_t maxBinding_ = 0;
   uint32_t maxSlots_ = 0;
+  const vk::Pipeline& sampleKernel() {
+    if (!sample_) sample_ = kernel(ctx_, "hide/sample.comp", sampleDefines_, 9, sizeof(SamplePush));
+    return *sample_;
+  }
+  std::string sampleDefines_;
   std::shared_ptr<vk::Pipeline> project_, setup_, scan_, scanAdd_, rowOffsets_, scatter_, sample_,
       samplePixel_, filter_;
   vk::Buffer verts_[3], gridInfo_;
