@@ -160,6 +160,63 @@ surface q() {
   for (int x = 0; x < 4; ++x) EXPECT_EQ(r.at("Ci", x, 0, 0), x / 3.0f > 0.5f ? 3 : -1) << x;
 }
 
+TEST_F(Queries, LightsQueryTheShadedPrimitivesAttributes) {
+  // A light's attribute() sees the state of the grid being shaded (the primitive), like the
+  // surface's: Cl = intensity * user:lightscale.
+  auto o = source(R"(
+surface q() {
+  Ci = 0;
+  illuminance(P) { Ci += Cl; }
+})");
+  shade::ShaderRef light;
+  light.source = R"(
+light scaled(float intensity = 2) {
+  float k = -1;
+  attribute("user:lightscale", k);
+  solar() { Cl = intensity * k; }
+})";
+  light.name = "scaled.sl";
+  o.lights = {light};
+  o.attributes = {value("user:lightscale", "float", {"0.25"})};
+  auto r = shade::shade(ctx(), o);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(uniformResult(r, "Ci"), (std::vector<float>{0.5f, 0.5f, 0.5f}));
+}
+
+TEST_F(Queries, NameParameterThatIsAlsoCompared) {
+  // `which` also reaches a string comparison (so the group may be specialised on it): the
+  // query still follows the instance's value.
+  auto o = source(R"(
+surface q(string which = "user:a") {
+  float x = -1;
+  float found = attribute(which, x);
+  Ci = color(found, x, which == "user:b" ? 1 : 0);
+})");
+  o.attributes = {value("user:a", "float", {"1.5"}), value("user:b", "float", {"2.5"})};
+  o.shader.params = {value("which", "string", {"user:b"})};
+  auto r = shade::shade(ctx(), o);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(uniformResult(r, "Ci"), (std::vector<float>{1, 2.5f, 1}));
+}
+
+TEST_F(Queries, OptionsGivenOnTheCommandLine) {
+  auto o = source(R"(
+surface q() {
+  float clip[2] = {0, 0}, shutter[2] = {-1, -1}, quality = 0;
+  string pass = "";
+  float n = option("Clipping", clip) + option("Shutter", shutter) +
+            option("user:quality", quality) + option("user:pass", pass);
+  Ci = color(n, clip[0] + clip[1], quality);
+  Oi = color(shutter[0], shutter[1], pass == "beauty" ? 1 : 0);
+})");
+  o.options = {value("Clipping", "float[2]", {"0.5", "100"}), value("user:quality", "float", {"3"}),
+               value("user:pass", "string", {"beauty"})};
+  auto r = shade::shade(ctx(), o);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(uniformResult(r, "Ci"), (std::vector<float>{4, 100.5f, 3}));
+  EXPECT_EQ(uniformResult(r, "Oi"), (std::vector<float>{0, 0, 1}));  // Shutter 0 0 by default
+}
+
 std::string tempDir() {
   char tmpl[] = "/tmp/tessera_queries_XXXXXX";
   const char* d = mkdtemp(tmpl);
