@@ -725,6 +725,9 @@ void Renderer::renderWorld(const state::World& world) {
 
   t0 = Clock::now();
   if (options_.writeDisplays) {
+    // Display modules on Option "searchpath" "display" come before the built-in writers (the
+    // CLI sets this earlier too, for its preload; programs using the Renderer get it here).
+    output::setDisplaySearchPath(state::searchDirectories(opt.searchPath("display"), {}));
     std::vector<state::DisplaySpec> displays = opt.displays;
     if (displays.empty()) displays.push_back({"ri.tif", "file", "rgba", {}});
     for (const state::DisplaySpec& d : displays) {
