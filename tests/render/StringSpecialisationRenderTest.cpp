@@ -131,5 +131,35 @@ TEST_F(StringRender, LightInstancesDifferingInAStringParameterAreSeparateLightTy
     }
 }
 
+TEST_F(StringRender, ParameterBoundPerPointKeepsItsRowNextToAnInlineInstance) {
+  // Specialised groups decode inline/default parameters without the per-point path; a
+  // parameter bound to a varying primitive variable must still be read per point.
+  writeShader("tint", R"(surface tint(float k = 0.25) { Ci = k; Oi = 1; })");
+  Rendered r = render(R"(
+    Format 64 32 1
+    Projection "orthographic"
+    ScreenWindow -2 2 -1 1
+    PixelSamples 2 2
+    PixelFilter "box" 1 1
+    WorldBegin
+      Translate 0 0 5
+      Surface "tint"
+      Polygon "P" [-2 -1 0  0 -1 0  0 1 0  -2 1 0] "varying float k" [0 1 1 0]
+      Surface "tint" "k" [0.75]
+      Polygon "P" [0 -1 0  2 -1 0  2 1 0  0 1 0]
+    WorldEnd)");
+  ASSERT_EQ(r.image.width, 64);
+  for (int y = 2; y < 30; ++y) {
+    for (int x = 1; x < 31; ++x) {
+      double sx = -2 + 4 * (x + 0.5) / 64, k = (sx + 2) / 2;  // k is linear across the left half
+      EXPECT_NEAR(r.at(x, y, 0), k, 0.05) << x << "," << y;
+    }
+    for (int x = 34; x < 62; ++x) EXPECT_EQ(r.at(x, y, 0), 0.75f) << x << "," << y;
+  }
+  EXPECT_LT(r.at(4, 16, 0), r.at(16, 16, 0));
+  EXPECT_LT(r.at(16, 16, 0), r.at(28, 16, 0));
+  EXPECT_EQ(r.stats.groups, 2u);  // the row-bound instance and the inline one
+}
+
 }  // namespace
 }  // namespace tessera
