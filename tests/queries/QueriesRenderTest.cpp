@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -117,6 +118,69 @@ TEST_F(QueriesRender, MissingAttributeKeepsTheShadersDefault) {
   EXPECT_NEAR(r.at(32, 6, 1), 0.0f, 2e-3);
   EXPECT_NEAR(r.at(32, 6, 2), 1.0f, 2e-3);
   EXPECT_NEAR(r.at(16, 16, 0), 0.75f, 2e-3);
+}
+
+TEST_F(QueriesRender, NamesFromInstanceParametersAndTexturesOnTheSearchPath) {
+  // Each sphere's own Surface call names the attribute to read; the texture is found through
+  // Option "searchpath" "texture"; Format reaches option().
+  std::ofstream(dir_ + "/queryparam.sl") << R"(
+surface queryparam(string which = ""; string tex = "grid.tx") {
+  float x = 0, res[2] = {0, 0}, fmt[3] = {0, 0, 0};
+  attribute(which, x);
+  textureinfo(tex, "resolution", res);
+  option("Format", fmt);
+  Oi = Os;
+  Ci = color(x, res[0] / 100, fmt[0] / 100);
+}
+)";
+  std::string texDir = dir_ + "/tex";
+  std::string cmd = "mkdir -p " + texDir + " && oiiotool --pattern constant:color=1,1,1 40x24 3 " +
+                    "-d float -o " + texDir + "/base.exr && maketx " + texDir + "/base.exr -o " +
+                    texDir + "/grid.tx >/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  auto scene = [&](const std::string& leftTex) {
+    return R"(Format 64 32 1
+Projection "orthographic"
+ScreenWindow -2 2 -1 1
+PixelSamples 2 2
+PixelFilter "box" 1 1
+Option "searchpath" "texture" [")" +
+           texDir + R"("]
+WorldBegin
+Attribute "user" "float a" 0.25 "float b" 0.75
+AttributeBegin
+  Surface "queryparam" "string which" "user:a" "string tex" ")" +
+           leftTex + R"("
+  Translate -1 0 5
+  Sphere 0.8 -0.8 0.8 360
+AttributeEnd
+AttributeBegin
+  Surface "queryparam" "string which" "user:b"
+  Translate 1 0 5
+  Sphere 0.8 -0.8 0.8 360
+AttributeEnd
+WorldEnd
+)";
+  };
+  Rendered r = render(scene("grid.tx"), dir_);
+  for (const std::string& m : r.messages) ADD_FAILURE() << m;
+  const float left[3] = {0.25f, 0.40f, 0.64f}, right[3] = {0.75f, 0.40f, 0.64f};
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(r.at(16, 16, c), left[c], 2e-3) << c;
+    EXPECT_NEAR(r.at(48, 16, c), right[c], 2e-3) << c;
+  }
+  // A missing texture: textureinfo() fails (res stays 0) and one warning names it.
+  Rendered m = render(scene("nothere.tx"), dir_);
+  EXPECT_NEAR(m.at(16, 16, 1), 0.0f, 2e-3);
+  EXPECT_NEAR(m.at(48, 16, 1), 0.40f, 2e-3);
+  int named = 0;
+  for (const std::string& msg : m.messages) {
+    if (msg.find("\"nothere.tx\" not found") != std::string::npos)
+      ++named;
+    else
+      ADD_FAILURE() << msg;
+  }
+  EXPECT_EQ(named, 1);
 }
 
 }  // namespace
