@@ -251,4 +251,36 @@ surface q(string tex = "grid.tx") {
   std::filesystem::remove_all(dir);
 }
 
+TEST_F(Queries, MatricesFromTheTextureHeaderAndFromAttributes) {
+  // maketx --Mcamera / --Mscreen store world -> camera / screen; tessera-shade's current space
+  // is world, so viewingmatrix is the matrix given: it moves (1, 1, 1) by (2, 3, 4).
+  std::string dir = tempDir();
+  std::string cmd = "oiiotool --pattern constant:color=0.5 32x16 1 -d float -o " + dir +
+                    "/z.exr && maketx --shadow " + dir +
+                    "/z.exr --Mcamera 1 0 0 0 0 1 0 0 0 0 1 0 2 3 4 1 "
+                    "--Mscreen 2 0 0 0 0 2 0 0 0 0 1 0 0 0 0 1 -o " +
+                    dir + "/shadm.tx >/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  auto o = source(R"(
+surface q() {
+  matrix v = 0, p = 0, u = 0;
+  float a = textureinfo("shadm.tx", "viewingmatrix", v);
+  float b = textureinfo("shadm.tx", "projectionmatrix", p);
+  float c = attribute("user:m", u);
+  Ci = transform(v, point(1, 1, 1));
+  Oi = color(transform(p, point(1, 1, 1))) + color(transform(u, point(0, 0, 0))) +
+       (a + 2 * b + 4 * c) * 100;
+})");
+  o.textureDirs = {dir};
+  o.attributes = {
+      value("user:m", "matrix",
+            {"1", "0", "0", "0", "0", "1", "0", "0", "0", "0", "1", "0", "5", "6", "7", "1"})};
+  auto r = shade::shade(ctx(), o);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(uniformResult(r, "Ci"), (std::vector<float>{3, 4, 5}));
+  // (2, 2, 1) from the projection, (5, 6, 7) from the attribute, 700 for three found.
+  EXPECT_EQ(uniformResult(r, "Oi"), (std::vector<float>{707, 708, 708}));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
