@@ -1411,10 +1411,9 @@ class Gen {
       q.dataName = e->args[1]->text;
     }
     VarDecl* v = name->kind == ExprKind::Ident ? name->var : nullptr;
-    if (name->kind == ExprKind::String) {
-      q.name = name->text;
-    } else if (name->kind == ExprKind::Call && (name->text == "concat" || name->text == "format") &&
-               foldString(name, &q.name)) {
+    if (folder().str(name, &q.name)) {
+      // Known when linking: a literal, a constant local, concat/format of those, or a
+      // parameter the group is specialised on.
     } else if (v && v->role == VarRole::ShaderParam && !v->varying && v->paramIndex >= 0 &&
                v->type.is(TypeKind::String) && kind_ != ShaderKind::Light) {
       q.nameShader = kind_;

@@ -145,6 +145,20 @@ surface q(string which = "user:a") {
   EXPECT_EQ(uniformResult(r, "Ci"), (std::vector<float>{1, 2.5f, 0}));
 }
 
+TEST_F(Queries, NameFromAConstantLocalOrConcat) {
+  auto o = source(R"(
+surface q() {
+  string n = "user:foo";
+  float x = -1, y = -1;
+  float a = attribute(n, x), b = attribute(concat("user:", "bar"), y);
+  Ci = color(a + b, x, y);
+})");
+  o.attributes = {value("user:foo", "float", {"3"}), value("user:bar", "float", {"4"})};
+  auto r = shade::shade(ctx(), o);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(uniformResult(r, "Ci"), (std::vector<float>{2, 3, 4}));
+}
+
 TEST_F(Queries, QueryInsideVaryingControlFlow) {
   // Only the points with s > 0.5 run the query: the others keep their value.
   auto o = source(R"(
