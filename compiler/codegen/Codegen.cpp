@@ -1890,6 +1890,16 @@ class Gen {
     return s;
   }
 
+  // Off by default: the cache lives in dynamically indexed private arrays, which lavapipe puts
+  // in scratch memory, and re-running the lights measured cheaper (640x480 bench sphere, shade
+  // pass, interleaved: 82-92 ms without, 89-112 ms with; with uberlight as the third light
+  // 145-148 vs 168-177 ms). TESSERA_SL_LIGHT_CACHE=1 turns it on (A/B, drivers where private
+  // arrays stay in registers).
+  static bool lightCacheRequested() {
+    const char* e = std::getenv("TESSERA_SL_LIGHT_CACHE");
+    return e && *e && *e != '0';
+  }
+
   // The per-point light cache (PRMan runs the lights once per illuminance context): the
   // first diffuse()/specular()/phong() at a point runs entry i of the grid's light list and
   // keeps L, Cl, Ol, the lit flag and __nondiffuse/__nonspecular; a later call with the same
@@ -1934,7 +1944,7 @@ class Gen {
     std::string s;
     auto uses = [&](const char* f) { return code.find(f) != std::string::npos; };
     lightCache_ = (uses("tsl_diffuse") || uses("tsl_specular(") || uses("tsl_phong")) &&
-                  !lightsHaveBarriers() && !std::getenv("TESSERA_SL_NO_LIGHT_CACHE");
+                  !lightsHaveBarriers() && lightCacheRequested();
     // (lightCacheable_ is filled while the lights are emitted, before this runs)
     if (lightCache_) s += lightCache();
     const std::string diffCall =
