@@ -32,7 +32,7 @@
 // vertex: raster x, y, camera z, Ci, Oi as floats), so micropolygon memory grows with the
 // frame (~9 KiB per grid; 32768 grids on lavapipe, whose bindings stop at 128 MiB, more on
 // GPUs) and hide() throws a clear vk::Error beyond that; samples are processed in
-// bands of pixel rows ("bucket rows") sized to HiderOptions::sampleMemoryBytes (8 MiB), so sample
+// bands of pixel rows ("bucket rows") sized to HiderOptions::sampleMemoryBytes, so sample
 // memory is bounded whatever the image size and pixel samples.
 //
 // Passes of resolve() (kernels/hide, kernels/filter): setup (clip, cull, pixel rectangle of
@@ -81,10 +81,7 @@ struct HiderOptions {
   // Depth output: a layer counts for depth when its opacity reaches this in every channel
   // (PRMan's "limits" "zthreshold").
   float zThreshold = 0.996f;
-  // Per-band sample buffers (bucket rows). Small bands stay in the CPU's caches between the
-  // sample and filter passes on lavapipe and fault in few fresh pages: 8 MiB bands beat 64 MiB
-  // ones by ~10% wall on the 640x480 bench sphere (A/B interleaved, 4 runs each).
-  size_t sampleMemoryBytes = size_t(8) << 20;
+  size_t sampleMemoryBytes = size_t(64) << 20;  // per-band sample buffers (bucket rows)
   bool jitter = true;  // Hider "hidden" "jitter": false puts samples at stratum centres
   // Called from resolve() as bands of bucket rows finish (fraction of output rows done, up
   // to 1); when set, each band is submitted on its own (for --progress).
