@@ -413,7 +413,7 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
       if (params[at + 1 + i] != TSL_NONE && params[at + 1 + i] != sl::kParamDefault)
         v->rows.insert(s.params[i].name);
   };
-  addRows(group.surface ? group.surfaceValues
+  addRows(group.surface        ? group.surfaceValues
           : group.displacement ? group.displacementValues
                                : group.atmosphereValues,
           *main, mainBlock);

@@ -197,8 +197,8 @@ void GraphicsState::handleAttribute(const rib::Request& r) {
 
 void GraphicsState::request(const rib::Request& r) {
   const std::string& n = r.name;
-  if (aborted_) return;             // ErrorHandler "abort" without an abort handler
-  if (interceptRequest(r)) return;  // motion blocks, objects, detail, ErrorHandler (Motion.cpp)
+  if (aborted_) return;              // ErrorHandler "abort" without an abort handler
+  if (interceptRequest(r)) return;   // motion blocks, objects, detail, ErrorHandler (Motion.cpp)
   if (proceduralRequest(r)) return;  // Procedural expansion (Procedural.cpp)
   std::vector<float> v = numbers(r);
   auto need = [&](size_t count) {

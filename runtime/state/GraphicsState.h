@@ -67,7 +67,7 @@ struct Options {
   float relativeDetail = 1;                               // RelativeDetail
   // DepthOfField fstop, focal length, focal distance (stored for option(); not rendered yet).
   std::array<float, 3> depthOfField{3.4e38f, 0, 0};
-  Matrix worldToCamera;                                   // the CTM at WorldBegin
+  Matrix worldToCamera;  // the CTM at WorldBegin
 
   float effectiveFrameAspect() const {
     return frameAspect > 0 ? frameAspect : float(xres) * pixelAspect / float(yres);
