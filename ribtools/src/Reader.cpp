@@ -686,7 +686,8 @@ bool Reader::readString(std::string_view text, const std::string& name) {
 }
 
 void Reader::handleRequest(Request& r) {
-  const std::string& n = r.name;
+  // A view: its == compares lengths first, so the chain below costs no memcmp per request.
+  const std::string_view n = r.name;
   if (!recording_.empty()) {
     if (n == "ArchiveBegin") ++recordDepth_;
     if (n == "ArchiveEnd" && --recordDepth_ == 0) {
