@@ -244,17 +244,22 @@ class HiderImpl final : public Hider {
       maxBandSamples =
           std::max<uint64_t>(maxBandSamples, (uint64_t(b.out1 - b.out0) + 2 * my_) * rw * spp);
     }
+    // The candidate lists of the whole region are scattered at once when they fit the sample
+    // budget: the scatter pass walks every micropolygon, so doing it per band cost bands x
+    // micropolygons (106 ms of 1080p's hiding with 11 bands; 537 ms with 8 MiB bands).
+    const uint64_t allEntries = rowStart[rh];
+    const bool scatterOnce =
+        opt_.scatterOnce && allEntries <= maxEntries && allEntries * 4 <= sampleBudget;
     vk::Buffer fillBuf = ctx_.createBuffer(regionPixels * 4, "hider.fill");
-    vk::Buffer entries = ctx_.createBuffer(maxBandEntries * 4, "hider.entries");
+    vk::Buffer entries = ctx_.createBuffer(
+        std::max<uint64_t>(1, scatterOnce ? allEntries : maxBandEntries) * 4, "hider.entries");
     vk::Buffer sampleColor = ctx_.createBuffer(maxBandSamples * 16, "hider.sampleColor");
     vk::Buffer sampleDepth = ctx_.createBuffer(maxBandSamples * 4, "hider.sampleDepth");
     vk::Buffer outColor = ctx_.createBuffer(pixels * 16, "hider.outColor");
     vk::Buffer outDepth = ctx_.createBuffer(pixels * 4, "hider.outDepth");
 
     auto cmd = ctx_.begin();
-    for (const Band& b : bands) {
-      uint32_t row0 = b.out0, row1 = b.out1 + 2 * my_;  // region rows sampled
-      uint32_t entryBase = rowStart[row0];
+    auto scatter = [&](uint32_t row0, uint32_t row1, uint32_t entryBase) {
       cmd->fill(fillBuf, size_t(row0) * rw * 4, size_t(row1 - row0) * rw * 4, 0);
       cmd->barrier();
       cmd->beginPass("hide.scatter");
@@ -263,6 +268,12 @@ class HiderImpl final : public Hider {
       dispatch2D(*cmd, *scatter_, scb, &scp, sizeof(scp), ceilDiv(numIds, 256));
       cmd->endPass();
       cmd->barrier();
+    };
+    if (scatterOnce) scatter(0, rh, 0);
+    for (const Band& b : bands) {
+      uint32_t row0 = b.out0, row1 = b.out1 + 2 * my_;  // region rows sampled
+      uint32_t entryBase = scatterOnce ? 0u : rowStart[row0];
+      if (!scatterOnce) scatter(row0, row1, entryBase);
       cmd->beginPass("hide.sample");
       SamplePush smp{regionX0_,
                      regionY0_,

@@ -83,6 +83,9 @@ struct HiderOptions {
   float zThreshold = 0.996f;
   size_t sampleMemoryBytes = size_t(64) << 20;  // per-band sample buffers (bucket rows)
   bool jitter = true;  // Hider "hidden" "jitter": false puts samples at stratum centres
+  // Candidate lists are built for the whole frame at once when they fit sampleMemoryBytes,
+  // else per band (frames whose lists do not fit); false forces the per-band path (tests).
+  bool scatterOnce = true;
   // Called from resolve() as bands of bucket rows finish (fraction of output rows done, up
   // to 1); when set, each band is submitted on its own (for --progress).
   std::function<void(float)> progress;

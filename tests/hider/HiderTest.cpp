@@ -687,6 +687,13 @@ TEST_F(GpuTest, HiderBandsAndBatchesDoNotChangeTheImage) {
   EXPECT_EQ(many.visibleMicropolygons, one.visibleMicropolygons);
   for (size_t i = 0; i < a.rgba.size(); ++i) ASSERT_NEAR(a.rgba[i], b.rgba[i], 1e-6) << i;
   for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], b.z[i]) << i;
+  // Candidate lists built per band (frames whose lists do not fit at once) give the same image.
+  o.scatterOnce = false;
+  HiderStats perBand;
+  Image c = hideGrids(ctx(), o, grids, 7, &perBand);
+  EXPECT_EQ(perBand.bands, many.bands);
+  for (size_t i = 0; i < a.rgba.size(); ++i) ASSERT_NEAR(a.rgba[i], c.rgba[i], 1e-6) << i;
+  for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], c.z[i]) << i;
 }
 
 TEST_F(GpuTest, HiderReportsProgressPerBand) {
