@@ -64,6 +64,8 @@ void printInfo(const CompiledShader& s) {
       def = "<computed> " + p.defaultText;
     }
     std::printf("\t\tDefault value: %s\n", def.c_str());
+    // Shading groups are built per value of this parameter (it reaches a string operation).
+    if (p.specialised) std::printf("\t\tSpecialised: one shading group per value\n");
   }
 }
 
