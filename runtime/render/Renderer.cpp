@@ -579,7 +579,8 @@ void Renderer::renderWorld(const state::World& world) {
           &fr.params.w);
     }
     for (const std::string& w : textures.takeWarnings())
-      report(rib::Severity::Warning, {world.sourceFile, 0}, w);
+      if (textureWarned_.insert(w).second)  // once per renderer, not once per frame
+        report(rib::Severity::Warning, {world.sourceFile, 0}, w);
   }
 
   // ---- Frame buffers ----

@@ -62,6 +62,7 @@ class Renderer : public state::WorldRenderer {
   hider::Image lastImage_;
   FrameStats lastStats_;
   std::set<std::string> unsupportedWarned_;
+  std::set<std::string> textureWarned_;  // textureinfo() warnings: once per renderer
   size_t frames_ = 0;
   size_t errors_ = 0;
 };

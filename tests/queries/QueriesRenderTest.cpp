@@ -24,7 +24,7 @@ struct Rendered {
   float at(int x, int y, int c) const { return image.rgba[size_t(y * image.width + x) * 4 + c]; }
 };
 
-Rendered render(const std::string& rib, const std::string& shaderDir) {
+Rendered render(const std::string& rib, const std::string& shaderDir, size_t frames = 1) {
   Rendered out;
   render::RenderOptions ro;
   ro.writeDisplays = false;
@@ -36,7 +36,7 @@ Rendered render(const std::string& rib, const std::string& shaderDir) {
   rib::Reader reader(gs);
   reader.setDiagnosticHandler(sink);
   reader.readString(rib, "test.rib");
-  EXPECT_EQ(renderer.frames(), 1u);
+  EXPECT_EQ(renderer.frames(), frames);
   out.image = renderer.lastImage();
   return out;
 }
@@ -180,6 +180,14 @@ WorldEnd
     else
       ADD_FAILURE() << msg;
   }
+  EXPECT_EQ(named, 1);
+  // Two frames of the same scene: still one warning (once per renderer, not per frame).
+  Rendered twice = render("FrameBegin 1\n" + scene("nothere.tx") + "FrameEnd\nFrameBegin 2\n" +
+                              scene("nothere.tx") + "FrameEnd\n",
+                          dir_, 2);
+  named = 0;
+  for (const std::string& msg : twice.messages)
+    named += msg.find("\"nothere.tx\" not found") != std::string::npos;
   EXPECT_EQ(named, 1);
 }
 
