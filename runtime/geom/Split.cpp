@@ -170,24 +170,35 @@ bool closedWithEyeOutside(const Primitive& prim, const state::Camera& cam) {
   return false;
 }
 
-// Whether the hider would drop, or never see, every micropolygon of the sub-patch, on
-// undisplaced quadrics, only when provably so: one-sided (Sides 1) patches that face away, and
-// on opaque closed surfaces seen from outside (Primitive::opaque: known before
-// shading), the patches that face away from the eye whatever the Sides, hidden by the front.
-bool provablyBackFacing(const Primitive& prim, const state::Camera& cam, const Bound& b, double u0,
-                        double u1, double v0, double v1) {
-  if (prim.family != Family::Quadric || !prim.attributes || prim.attributes->displacement)
-    return false;
-  if (prim.attributes->sides == 1 &&
-      facesAway(prim, cam, b, u0, u1, v0, v1, prim.flipNormals ? -1.0 : 1.0))
-    return true;
-  if (!prim.opaque || !closedWithEyeOutside(prim, cam)) return false;
-  // Outward in camera space: the object-space normal, flipped by a mirroring transform.
-  const Matrix& m = prim.objectToCamera;
-  double det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
-               m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
-               m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
-  return facesAway(prim, cam, b, u0, u1, v0, v1, det < 0 ? -1.0 : 1.0);
+// Which facing proofs apply to a primitive, decided once per primitive: the normal sign for
+// which facing away means culled, or 0 where that proof does not apply. Only undisplaced
+// quadrics: one-sided (Sides 1) patches facing away under the hider's facing rule, and, on
+// opaque closed surfaces seen from outside (Primitive::opaque: known before shading), patches
+// whose outward normal faces away whatever the Sides (hidden by the front).
+struct FacingCull {
+  double oneSided = 0, closed = 0;
+};
+
+FacingCull facingCullOf(const Primitive& prim, const state::Camera& cam) {
+  FacingCull c;
+  if (prim.family != Family::Quadric || !prim.attributes || prim.attributes->displacement) return c;
+  if (prim.attributes->sides == 1) c.oneSided = prim.flipNormals ? -1.0 : 1.0;
+  if (prim.opaque && closedWithEyeOutside(prim, cam)) {
+    // Outward in camera space: the object-space normal, flipped by a mirroring transform.
+    const Matrix& m = prim.objectToCamera;
+    double det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+                 m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+                 m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+    c.closed = det < 0 ? -1.0 : 1.0;
+  }
+  return c;
+}
+
+// Whether the hider would drop, or never see, every micropolygon of the sub-patch.
+bool provablyBackFacing(const Primitive& prim, const state::Camera& cam, const FacingCull& cull,
+                        const Bound& b, double u0, double u1, double v0, double v1) {
+  return (cull.oneSided != 0 && facesAway(prim, cam, b, u0, u1, v0, v1, cull.oneSided)) ||
+         (cull.closed != 0 && facesAway(prim, cam, b, u0, u1, v0, v1, cull.closed));
 }
 }  // namespace
 
@@ -198,8 +209,8 @@ Bound boundPatch(const Primitive& prim, uint32_t face, double u0, double u1, dou
 namespace {
 
 void splitAdaptive(const Primitive& prim, uint32_t primIndex, uint32_t face,
-                   const state::Camera& cam, const SplitOptions& opt, std::vector<GridDesc>* out,
-                   SplitStats* stats) {
+                   const state::Camera& cam, const FacingCull& cull, const SplitOptions& opt,
+                   std::vector<GridDesc>* out, SplitStats* stats) {
   double rate = prim.attributes ? prim.attributes->shadingRate : 1.0;
   double side = std::sqrt(std::max(rate, 1e-4));
   double wx0 = cam.cropX0 - opt.cullMargin, wx1 = cam.cropX1 + opt.cullMargin;
@@ -252,7 +263,7 @@ void splitAdaptive(const Primitive& prim, uint32_t primIndex, uint32_t face,
       ++stats->culled;
       continue;
     }
-    if (provablyBackFacing(prim, cam, b, w.u0, w.u1, w.v0, w.v1)) {
+    if (provablyBackFacing(prim, cam, cull, b, w.u0, w.u1, w.v0, w.v1)) {
       ++stats->culled;
       ++stats->backFacing;
       continue;
@@ -283,8 +294,8 @@ void splitAdaptive(const Primitive& prim, uint32_t primIndex, uint32_t face,
 // counts, so neighbouring grids share their edge vertices bit for bit. Returns false when the face
 // cannot be measured (it crosses the eye plane).
 bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
-                  const state::Camera& cam, const SplitOptions& opt, std::vector<GridDesc>* out,
-                  SplitStats* stats) {
+                  const state::Camera& cam, const FacingCull& cull, const SplitOptions& opt,
+                  std::vector<GridDesc>* out, SplitStats* stats) {
   constexpr int n = 9;
   Vec3 r[n][n];
   for (int j = 0; j < n; ++j)
@@ -340,7 +351,7 @@ bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
         ++stats->culled;
         continue;
       }
-      if (provablyBackFacing(prim, cam, bd, u0, u1, v0, v1)) {
+      if (provablyBackFacing(prim, cam, cull, bd, u0, u1, v0, v1)) {
         ++stats->culled;
         ++stats->backFacing;
         continue;
@@ -355,15 +366,17 @@ bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
 void splitPrimitive(const Primitive& prim, uint32_t primIndex, const state::Camera& cam,
                     const SplitOptions& opt, std::vector<GridDesc>* out, SplitStats* stats) {
   std::vector<GridDesc> adaptive, uniform;
+  const FacingCull cull = facingCullOf(prim, cam);
   for (uint32_t f = 0; f < prim.numFaces; ++f) {
     adaptive.clear();
     uniform.clear();
     SplitStats sa, su;
-    splitAdaptive(prim, primIndex, f, cam, opt, &adaptive, &sa);
+    splitAdaptive(prim, primIndex, f, cam, cull, opt, &adaptive, &sa);
     // Planar faces (polygons) have straight grid edges: their T-junctions cannot open cracks.
     bool curved = prim.family != Family::Bilinear;
     bool useUniform = false;
-    if (opt.crackFree && curved && splitUniform(prim, primIndex, f, cam, opt, &uniform, &su)) {
+    if (opt.crackFree && curved &&
+        splitUniform(prim, primIndex, f, cam, cull, opt, &uniform, &su)) {
       uint64_t pa = 0, pu = 0;
       for (const GridDesc& g : adaptive) pa += g.nu * g.nv;
       for (const GridDesc& g : uniform) pu += g.nu * g.nv;
