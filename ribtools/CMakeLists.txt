@@ -12,6 +12,7 @@ add_library(tessera_rib STATIC
   src/PrimVars.cpp
   src/Edit.cpp
   src/Tools.cpp
+  src/SearchPath.cpp
 )
 target_include_directories(tessera_rib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tessera_rib PRIVATE ZLIB::ZLIB)

@@ -12,6 +12,7 @@
 #include "Lexer.h"
 #include "tessera/rib/PrimVars.h"
 #include "tessera/rib/RequestTable.h"
+#include "tessera/rib/SearchPath.h"
 
 namespace tessera::rib {
 
@@ -754,24 +755,8 @@ void Reader::handleRequest(Request& r) {
     if (savedColorComponents_ > 0) decls_.setColorComponents(savedColorComponents_);
     savedColorComponents_ = -1;
   } else if (n == "Option" && r.args[0].s == "searchpath") {
-    if (const Param* p = r.param("archive"); p && !p->strings.empty()) {
-      std::vector<std::string> dirs;
-      const std::string& v = p->strings[0];
-      size_t s = 0;
-      while (s <= v.size()) {
-        size_t e = v.find(':', s);
-        if (e == std::string::npos) e = v.size();
-        std::string d = v.substr(s, e - s);
-        if (d == "&")
-          dirs.insert(dirs.end(), archivePath_.begin(), archivePath_.end());
-        else if (d == "@")
-          dirs.insert(dirs.end(), callerArchivePath_.begin(), callerArchivePath_.end());
-        else if (!d.empty())
-          dirs.push_back(d);
-        s = e + 1;
-      }
-      archivePath_ = std::move(dirs);
-    }
+    if (const Param* p = r.param("archive"); p && !p->strings.empty())
+      archivePath_ = applySearchPath(archivePath_, callerArchivePath_, p->strings[0]);
   } else if (n == "ReadArchive" && expandArchives_) {
     const std::string& name = r.args[0].s;
     if (archiveResolver_) {

@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "tessera/rib/PrimVars.h"
+#include "tessera/rib/SearchPath.h"
 #include "tessera/rib/Tools.h"
 
 namespace tessera::rib {
@@ -89,18 +90,6 @@ bool fileExists(const std::string& p) {
   return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-std::vector<std::string> splitPath(const std::string& v) {
-  std::vector<std::string> out;
-  size_t s = 0;
-  while (s <= v.size()) {
-    size_t e = v.find(':', s);
-    if (e == std::string::npos) e = v.size();
-    if (e > s) out.push_back(v.substr(s, e - s));
-    s = e + 1;
-  }
-  return out;
-}
-
 std::string joinPath(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& d : v) s += (s.empty() ? "" : ":") + d;
@@ -110,16 +99,7 @@ std::string joinPath(const std::vector<std::string>& v) {
 // Applies Option "searchpath" "<kind>" "a:&:@" to a path.
 void updatePath(std::vector<std::string>& path, const std::vector<std::string>& defaults,
                 const std::string& value) {
-  std::vector<std::string> next;
-  for (const std::string& d : splitPath(value)) {
-    if (d == "&")
-      next.insert(next.end(), path.begin(), path.end());
-    else if (d == "@")
-      next.insert(next.end(), defaults.begin(), defaults.end());
-    else
-      next.push_back(d);
-  }
-  path = std::move(next);
+  path = applySearchPath(path, defaults, value);
 }
 
 struct Diags {
@@ -317,7 +297,7 @@ int ribInfo(const std::vector<std::string>& files, std::ostream& out, std::ostre
 CheckOptions defaultCheckOptions() {
   CheckOptions o;
   auto env = [](const char* name, std::vector<std::string>* out) {
-    if (const char* v = std::getenv(name)) *out = splitPath(v);
+    if (const char* v = std::getenv(name)) *out = splitSearchPath(v);
   };
   env("TESSERA_SHADERPATH", &o.shaderPath);
   env("TESSERA_TEXTUREPATH", &o.texturePath);
@@ -375,7 +355,7 @@ class CheckHandler : public RequestHandler {
         std::string prog = a[0].substr(0, a[0].find(' '));
         auto path = cur_.proceduralPath;
         if (const char* p = std::getenv("PATH"))
-          for (auto& d : splitPath(p)) path.push_back(d);
+          for (auto& d : splitSearchPath(p)) path.push_back(d);
         if (!findIn(prog, path, r.loc)) missing(r.loc, "procedural program", prog, path);
       } else if (kind == "DynamicLoad") {
         if (!findIn(a[0], cur_.proceduralPath, r.loc) &&

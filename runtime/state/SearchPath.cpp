@@ -3,21 +3,10 @@
 #include <sys/stat.h>
 
 #include "runtime/state/GraphicsState.h"
+#include "tessera/rib/SearchPath.h"
 
 namespace tessera::state {
 namespace {
-
-std::vector<std::string> split(const std::string& v) {
-  std::vector<std::string> out;
-  size_t s = 0;
-  while (s <= v.size()) {
-    size_t e = v.find(':', s);
-    if (e == std::string::npos) e = v.size();
-    if (e > s) out.push_back(v.substr(s, e - s));
-    s = e + 1;
-  }
-  return out;
-}
 
 bool isRegularFile(const std::string& p) {
   struct stat st;
@@ -33,7 +22,7 @@ std::string joinPath(const std::string& dir, const std::string& name) {
 
 std::string expandSearchPath(const std::string& value, const std::string& previous) {
   std::string out;
-  for (const std::string& e : split(value)) {
+  for (const std::string& e : rib::splitSearchPath(value)) {
     const std::string& part = e == "&" ? previous : e;
     if (part.empty()) continue;
     if (!out.empty()) out += ':';
@@ -45,7 +34,7 @@ std::string expandSearchPath(const std::string& value, const std::string& previo
 std::vector<std::string> searchDirectories(const std::string& path,
                                            const std::vector<std::string>& defaults) {
   std::vector<std::string> out;
-  for (const std::string& e : split(path.empty() ? "@" : path)) {
+  for (const std::string& e : rib::splitSearchPath(path.empty() ? "@" : path)) {
     if (e == "@")
       out.insert(out.end(), defaults.begin(), defaults.end());
     else
