@@ -52,3 +52,13 @@ typedef int (*TesseraImageHeaderFn)(const char* path, TesseraImageHeader* header
 #ifdef __cplusplus
 }
 #endif
+
+#ifdef __cplusplus
+#include <cstdio>
+#include <string>
+// For C++ modules: writes `why` to the caller's error buffer and returns the failure status.
+inline int tesseraDisplayFail(const std::string& why, char* error, size_t errorSize) {
+  if (error && errorSize) std::snprintf(error, errorSize, "%s", why.c_str());
+  return 1;
+}
+#endif

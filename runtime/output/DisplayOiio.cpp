@@ -8,15 +8,6 @@
 
 #include "runtime/output/DisplayModule.h"
 
-namespace {
-
-int failWith(const std::string& why, char* error, size_t errorSize) {
-  if (error && errorSize) std::snprintf(error, errorSize, "%s", why.c_str());
-  return 1;
-}
-
-}  // namespace
-
 extern "C" __attribute__((visibility("default"))) int tessera_display_abi_version(void) {
   return TESSERA_DISPLAY_ABI_VERSION;
 }
@@ -26,7 +17,7 @@ extern "C" __attribute__((visibility("default"))) int tessera_display_write(
   try {
     auto out = OIIO::ImageOutput::create(image->format);
     if (!out)
-      return failWith(
+      return tesseraDisplayFail(
           std::string("OpenImageIO has no ") + image->format + " writer: " + OIIO::geterror(),
           error, errorSize);
     OIIO::TypeDesc type = image->bits == 8    ? OIIO::TypeDesc::UINT8
@@ -51,16 +42,16 @@ extern "C" __attribute__((visibility("default"))) int tessera_display_write(
     spec.attribute("Software", "Tessera");
     if (image->compression) spec.attribute("compression", image->compression);
     // The values are in the file's own type already: the writer does no scaling of its own.
-    if (!out->open(image->path, spec)) return failWith(out->geterror(), error, errorSize);
+    if (!out->open(image->path, spec)) return tesseraDisplayFail(out->geterror(), error, errorSize);
     if (!out->write_image(type, image->pixels)) {
       std::string why = out->geterror();
       out->close();
-      return failWith(why, error, errorSize);
+      return tesseraDisplayFail(why, error, errorSize);
     }
-    if (!out->close()) return failWith(out->geterror(), error, errorSize);
+    if (!out->close()) return tesseraDisplayFail(out->geterror(), error, errorSize);
     return 0;
   } catch (const std::exception& e) {
-    return failWith(std::string("OpenImageIO: ") + e.what(), error, errorSize);
+    return tesseraDisplayFail(std::string("OpenImageIO: ") + e.what(), error, errorSize);
   }
 }
 
@@ -68,7 +59,7 @@ extern "C" __attribute__((visibility("default"))) int tessera_image_header(
     const char* path, TesseraImageHeader* header, char* error, size_t errorSize) {
   try {
     auto in = OIIO::ImageInput::open(path);
-    if (!in) return failWith(OIIO::geterror(), error, errorSize);
+    if (!in) return tesseraDisplayFail(OIIO::geterror(), error, errorSize);
     const OIIO::ImageSpec& spec = in->spec();
     *header = TesseraImageHeader{};
     header->width = spec.width;
@@ -83,6 +74,6 @@ extern "C" __attribute__((visibility("default"))) int tessera_image_header(
     in->close();
     return 0;
   } catch (const std::exception& e) {
-    return failWith(std::string("OpenImageIO: ") + e.what(), error, errorSize);
+    return tesseraDisplayFail(std::string("OpenImageIO: ") + e.what(), error, errorSize);
   }
 }

@@ -28,11 +28,6 @@ void onTiffError(const char* module, const char* fmt, va_list ap) {
   lastTiffError = std::string(module ? module : "libtiff") + ": " + buf;
 }
 
-int failWith(const std::string& why, char* error, size_t errorSize) {
-  if (error && errorSize) std::snprintf(error, errorSize, "%s", why.c_str());
-  return 1;
-}
-
 }  // namespace
 
 extern "C" __attribute__((visibility("default"))) int tessera_display_abi_version(void) {
@@ -42,18 +37,18 @@ extern "C" __attribute__((visibility("default"))) int tessera_display_abi_versio
 extern "C" __attribute__((visibility("default"))) int tessera_display_write(
     const TesseraDisplayImage* image, char* error, size_t errorSize) {
   if (std::strcmp(image->format, "tiff") != 0)
-    return failWith(std::string("the tiff display module cannot write ") + image->format, error,
-                    errorSize);
+    return tesseraDisplayFail(std::string("the tiff display module cannot write ") + image->format,
+                              error, errorSize);
   const int n = image->channelCount, bits = image->bits;
   if (n < 1 || image->width < 1 || image->height < 1 || !(bits == 8 || bits == 16 || bits == 32))
-    return failWith("tiff: bad image description", error, errorSize);
+    return tesseraDisplayFail("tiff: bad image description", error, errorSize);
   TIFFSetErrorHandler(onTiffError);
   TIFFSetWarningHandler(nullptr);  // unknown-tag chatter is not the user's business
   lastTiffError.clear();
   TIFF* tif = TIFFOpen(image->path, "w");
   if (!tif)
-    return failWith("tiff: cannot create " + std::string(image->path) + ": " + lastTiffError, error,
-                    errorSize);
+    return tesseraDisplayFail(
+        "tiff: cannot create " + std::string(image->path) + ": " + lastTiffError, error, errorSize);
 
   // Colour channels first (the Display code orders them R, G, B, A, Z).
   auto name = [&](int i) { return std::string(image->channelNames[i]); };
@@ -105,7 +100,8 @@ extern "C" __attribute__((visibility("default"))) int tessera_display_write(
   if (ok) ok = TIFFFlush(tif) == 1;
   TIFFClose(tif);
   if (!ok)
-    return failWith("tiff: writing " + std::string(image->path) + " failed: " + lastTiffError,
-                    error, errorSize);
+    return tesseraDisplayFail(
+        "tiff: writing " + std::string(image->path) + " failed: " + lastTiffError, error,
+        errorSize);
   return 0;
 }
