@@ -10,6 +10,13 @@ namespace tessera::sl {
 
 namespace {
 
+// Counts the folder's recursion (it gives up beyond 64 levels) for the scope of one call.
+struct RecursionDepth {
+  int& depth;
+  explicit RecursionDepth(int& d) : depth(d) { ++depth; }
+  ~RecursionDepth() { --depth; }
+};
+
 bool isBuiltinCall(const Expr* e, const char* name) {
   return e->kind == ExprKind::Call && !e->func && e->builtin >= 0 && e->text == name;
 }
@@ -204,11 +211,7 @@ bool ConstFolder::element(const Expr* e, std::string* s, double* f) const {
 bool ConstFolder::str(const Expr* e, std::string* out) const {
   if (!e || !e->type.is(TypeKind::String)) return false;
   if (depth_ > 64) return false;
-  struct Depth {
-    int& d;
-    explicit Depth(int& x) : d(x) { ++d; }
-    ~Depth() { --d; }
-  } guard(depth_);
+  RecursionDepth guard(depth_);
   switch (e->kind) {
     case ExprKind::String:
       *out = e->text;
@@ -275,11 +278,7 @@ bool ConstFolder::num(const Expr* e, double* out) const {
     return true;
   }
   if (!e->type.is(TypeKind::Float) || depth_ > 64) return false;
-  struct Depth {
-    int& d;
-    explicit Depth(int& x) : d(x) { ++d; }
-    ~Depth() { --d; }
-  } guard(depth_);
+  RecursionDepth guard(depth_);
   switch (e->kind) {
     case ExprKind::Number:
       *out = f32(e->number);
@@ -379,11 +378,7 @@ bool ConstFolder::num(const Expr* e, double* out) const {
 
 bool ConstFolder::truth(const Expr* e, bool* out) const {
   if (!e || depth_ > 64) return false;
-  struct Depth {
-    int& d;
-    explicit Depth(int& x) : d(x) { ++d; }
-    ~Depth() { --d; }
-  } guard(depth_);
+  RecursionDepth guard(depth_);
   if (e->kind == ExprKind::Binary) {
     const std::string& op = e->text;
     const Expr* l = e->args[0].get();
