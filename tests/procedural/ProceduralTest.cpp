@@ -58,6 +58,16 @@ struct Scene {
   }
 };
 
+// A procedural that cannot run: exactly one error, at its line, containing `message`, and the
+// Sphere after it still reaches the world (the render goes on).
+void expectReportedAndRenderGoesOn(const std::string& procedural, const std::string& message) {
+  Scene s(procedural + "\nSphere 0.1 -0.1 0.1 360\n");
+  ASSERT_EQ(s.errors.size(), 1u) << s.errorText();
+  EXPECT_NE(s.errorText().find("scene.rib:2: error: " + message), std::string::npos)
+      << s.errorText();
+  EXPECT_EQ(s.geometry().size(), 1u);
+}
+
 // The camera-space position of a primitive's object-space origin.
 state::Vec3 origin(const state::GeometryItem& g) {
   return g.objectToCamera.transformPoint(state::Vec3(0, 0, 0));
@@ -105,15 +115,9 @@ TEST(DelayedReadArchive, ArchiveSearchPath) {
 }
 
 TEST(DelayedReadArchive, MissingArchiveIsReportedAndTheRenderGoesOn) {
-  Scene s(
-      "Procedural \"DelayedReadArchive\" [\"nothere.rib\"] [-1 1 -1 1 -1 1]\n"
-      "Sphere 0.1 -0.1 0.1 360\n");
-  ASSERT_EQ(s.errors.size(), 1u);
-  EXPECT_NE(s.errorText().find("scene.rib:2: error: Procedural \"DelayedReadArchive\": cannot "
-                               "find archive \"nothere.rib\""),
-            std::string::npos)
-      << s.errorText();
-  EXPECT_EQ(s.geometry().size(), 1u);
+  expectReportedAndRenderGoesOn(
+      "Procedural \"DelayedReadArchive\" [\"nothere.rib\"] [-1 1 -1 1 -1 1]",
+      "Procedural \"DelayedReadArchive\": cannot find archive \"nothere.rib\"");
 }
 
 TEST(DelayedReadArchive, NestedProceduralsExpand) {
@@ -228,15 +232,9 @@ TEST(RunProgram, OneSpherePerRequestFromARunningProgram) {
 }
 
 TEST(RunProgram, MissingProgramIsReportedAndTheRenderGoesOn) {
-  Scene s(
-      "Procedural \"RunProgram\" [\"no_such_program_tessera\" \"\"] [-1 1 -1 1 -1 1]\n"
-      "Sphere 0.1 -0.1 0.1 360\n");
-  ASSERT_EQ(s.errors.size(), 1u);
-  EXPECT_NE(s.errorText().find("scene.rib:2: error: Procedural \"RunProgram\": cannot find the "
-                               "program \"no_such_program_tessera\""),
-            std::string::npos)
-      << s.errorText();
-  EXPECT_EQ(s.geometry().size(), 1u);
+  expectReportedAndRenderGoesOn(
+      "Procedural \"RunProgram\" [\"no_such_program_tessera\" \"\"] [-1 1 -1 1 -1 1]",
+      "Procedural \"RunProgram\": cannot find the program \"no_such_program_tessera\"");
 }
 
 TEST(RunProgram, FailingProgramIsReportedAndRestartedForTheNextRequest) {
@@ -320,15 +318,9 @@ TEST(DynamicLoad, RiErrorsOfTheModuleNameTheProcedural) {
 }
 
 TEST(DynamicLoad, MissingModuleIsReportedAndTheRenderGoesOn) {
-  Scene s(
-      "Procedural \"DynamicLoad\" [\"no_such_module\" \"\"] [-1 1 -1 1 -1 1]\n"
-      "Sphere 0.1 -0.1 0.1 360\n");
-  ASSERT_EQ(s.errors.size(), 1u);
-  EXPECT_NE(s.errorText().find("scene.rib:2: error: Procedural \"DynamicLoad\": cannot find "
-                               "\"no_such_module\" or \"no_such_module.so\""),
-            std::string::npos)
-      << s.errorText();
-  EXPECT_EQ(s.geometry().size(), 1u);
+  expectReportedAndRenderGoesOn(
+      "Procedural \"DynamicLoad\" [\"no_such_module\" \"\"] [-1 1 -1 1 -1 1]",
+      "Procedural \"DynamicLoad\": cannot find \"no_such_module\" or \"no_such_module.so\"");
 }
 
 TEST(DynamicLoad, ModuleWithoutEntryPointsIsReported) {
