@@ -621,6 +621,16 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
   return r;
 }
 
+ShadeOptions sourceOptions(const std::string& source, int width, int height,
+                           const std::string& name) {
+  ShadeOptions o;
+  o.width = width;
+  o.height = height;
+  o.shader.source = source;
+  o.shader.name = name;
+  return o;
+}
+
 bool parseParam(const std::string& name, const std::string& typeText,
                 const std::vector<std::string>& args, size_t* i, ParamValue* out,
                 std::string* error) {

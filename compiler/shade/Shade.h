@@ -91,6 +91,10 @@ ShadeResult shade(vk::Context& context, const ShadeOptions& options);
 // Creates a Context (TESSERA_DEVICE, TESSERA_VALIDATION apply) for one call.
 ShadeResult shade(const ShadeOptions& options);
 
+// Options that shade SL source text (named `name` in messages) on a width x height grid.
+ShadeOptions sourceOptions(const std::string& source, int width, int height,
+                           const std::string& name = "shader.sl");
+
 // Parses the values of a parameter of `type` ("float", "color", "point", "vector", "normal",
 // "matrix", "string", with an optional "[N]"): the count of values the type needs is taken from
 // `args` starting at *i. Returns false with *error set when the type or the values are bad.

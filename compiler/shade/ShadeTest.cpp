@@ -16,12 +16,7 @@ using tessera::vk::testing::GpuTest;
 namespace {
 
 shade::ShadeOptions source(const std::string& sl, int w = 20, int h = 19) {
-  shade::ShadeOptions o;
-  o.width = w;
-  o.height = h;
-  o.shader.source = sl;
-  o.shader.name = "test.sl";
-  return o;
+  return shade::sourceOptions(sl, w, h, "test.sl");
 }
 
 shade::ParamValue param(const std::string& name, const std::string& type,

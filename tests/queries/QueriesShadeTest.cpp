@@ -16,11 +16,7 @@ using tessera::vk::testing::GpuTest;
 namespace {
 
 shade::ShadeOptions source(const std::string& sl, int w = 3, int h = 2) {
-  shade::ShadeOptions o;
-  o.width = w;
-  o.height = h;
-  o.shader.source = sl;
-  o.shader.name = "queries.sl";
+  shade::ShadeOptions o = shade::sourceOptions(sl, w, h, "queries.sl");
   o.outputs = {"Ci", "Oi"};
   return o;
 }

@@ -41,12 +41,7 @@ double reference(const std::string& f, double edge, double c, double h) {
 }
 
 shade::ShadeOptions source(const std::string& sl, int w, int h) {
-  shade::ShadeOptions o;
-  o.width = w;
-  o.height = h;
-  o.shader.source = sl;
-  o.shader.name = "filterstep.sl";
-  return o;
+  return shade::sourceOptions(sl, w, h, "filterstep.sl");
 }
 
 }  // namespace

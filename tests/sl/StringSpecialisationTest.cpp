@@ -20,12 +20,7 @@ using tessera::vk::testing::GpuTest;
 namespace {
 
 shade::ShadeOptions source(const std::string& sl, int w = 4, int h = 3) {
-  shade::ShadeOptions o;
-  o.width = w;
-  o.height = h;
-  o.shader.source = sl;
-  o.shader.name = "strings.sl";
-  return o;
+  return shade::sourceOptions(sl, w, h, "strings.sl");
 }
 
 shade::ParamValue str(const std::string& name, const std::string& value) {
