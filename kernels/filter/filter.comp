@@ -6,14 +6,16 @@
 // (a "min" depth filter: filtering depth across an edge would invent depths).
 // Defines from the host: FILTER (0 box, 1 triangle, 2 catmull-rom, 3 gaussian, 4 sinc,
 // 5 disk, 6 mitchell), XS and YS (PixelSamples, optional), and the sample-position code of hide/common.glsl.
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "hide/common.glsl"
 
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer SampleColor { vec4 sampleColor[]; };
-layout(std430, binding = 1) readonly buffer SampleDepth { float sampleDepth[]; };
+// Sample depth: the high word of the sample's key (raster.comp, sample.comp).
+layout(std430, binding = 1) readonly buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 2) writeonly buffer OutColor { vec4 outColor[]; };
 layout(std430, binding = 3) writeonly buffer OutDepth { float outDepth[]; };
-layout(std430, binding = 4) readonly buffer Offsets { uint offsets[]; };  // candidate lists
+layout(std430, binding = 4) readonly buffer PixelFlags { uint pixelFlags[]; };  // resolve.comp
 
 layout(push_constant) uniform Push {
   int rx0, ry0;       // sampling region origin (pixels, full image)
@@ -84,12 +86,12 @@ void main() {
 #endif
   bool jitter = pc.jitter != 0u;
   uint o = oy * pc.outW + ox;
-  // No candidate micropolygon in the footprint (each row's pixels are consecutive in the
-  // candidate offsets): the pixel is empty without reading its samples.
+  // No hit and no transparent candidate in the footprint: the pixel is empty without
+  // reading its samples.
   uint candidates = 0u;
   for (int dy = -int(pc.my); dy <= int(pc.my); ++dy) {
     uint first = uint(row + dy) * pc.rw + uint(col) - pc.mx;
-    candidates += offsets[first + 2u * pc.mx + 1u] - offsets[first];
+    for (uint dx = 0u; dx <= 2u * pc.mx; ++dx) candidates |= pixelFlags[first + dx];
   }
   if (candidates == 0u) {
     outColor[o] = vec4(0.0);
@@ -124,7 +126,7 @@ void main() {
   // Depth: the nearest sample of the pixel itself.
   float depth = uintBitsToFloat(0x7F800000u);
   uint own = ((uint(row) - pc.sampleRow0) * pc.rw + uint(col)) * spp;
-  for (uint s = 0u; s < spp; ++s) depth = min(depth, sampleDepth[own + s]);
+  for (uint s = 0u; s < spp; ++s) depth = min(depth, hideDepthFromKey(uint(keys[own + s] >> 32)));
   outColor[o] = wsum != 0.0 ? sum / wsum : vec4(0.0);
   outDepth[o] = depth;
 }

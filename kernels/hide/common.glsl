@@ -35,17 +35,43 @@ uint hidePixelHash(int px, int py, uint seed) {
   return hideHash(seed ^ hideHash(uint(px) * 0x9E3779B1u ^ hideHash(uint(py) + 0x632BE5ABu)));
 }
 // Sample s = sy * xs + sx: the callers pass the stratum (sx, sy) so that no lane divides.
+// `precise` everywhere: every kernel (opaque raster, resolve, layered compositor, filter)
+// must compute bit-identical positions, or a sample on an edge shared by an opaque and a
+// transparent micropolygon could be counted by both or neither.
 vec2 hideSampleOffset(uint pixelHash, uint s, uint sx, uint sy, uint xs, uint ys, bool jitter) {
-  vec2 j = vec2(0.5);
+  precise vec2 j = vec2(0.5);
   if (jitter) {
     uint h = hideHash(pixelHash ^ (s * 0x85EBCA77u + 0x27D4EB2Fu));
     j = (vec2(float(h & 0xFFFFu), float(h >> 16)) + 0.5) * (1.0 / 65536.0);
   }
-  return (vec2(sx, sy) + j) / vec2(xs, ys);
+  precise vec2 r = (vec2(sx, sy) + j) / vec2(xs, ys);
+  return r;
+}
+vec2 hideSamplePositionFromHash(int px, int py, uint pixelHash, uint s, uint sx, uint sy, uint xs,
+                                uint ys, bool jitter) {
+  precise vec2 r = vec2(px, py) + hideSampleOffset(pixelHash, s, sx, sy, xs, ys, jitter);
+  return r;
 }
 vec2 hideSamplePosition(int px, int py, uint s, uint xs, uint ys, uint seed, bool jitter) {
-  return vec2(px, py) +
-         hideSampleOffset(hidePixelHash(px, py, seed), s, s % xs, s / xs, xs, ys, jitter);
+  return hideSamplePositionFromHash(px, py, hidePixelHash(px, py, seed), s, s % xs, s / xs, xs,
+                                    ys, jitter);
+}
+
+// Opaque depth buffer (kernels/hide/raster.comp): one 64-bit key per sample, (depth key << 32)
+// | (micropolygon name (its corner vertex v00) << 1 | triangle), so a 64-bit atomicMin keeps
+// the nearest hit in (depth, id) order, the order the layered compositor uses (the two
+// triangles of a micropolygon never cover the same sample). HIDE_KEY_EMPTY: no hit.
+// The depth key orders like the float (negative depths included: orthographic cameras may
+// clip behind z = 0); -0 becomes +0 so that equal depths compare equal.
+#define HIDE_KEY_EMPTY 0xFFFFFFFFu
+uint hideDepthKey(float z) {
+  uint b = floatBitsToUint(z);
+  if ((b & 0x7FFFFFFFu) == 0u) b = 0u;
+  return (b & 0x80000000u) != 0u ? ~b : b | 0x80000000u;
+}
+float hideDepthFromKey(uint k) {
+  if (k == HIDE_KEY_EMPTY) return uintBitsToFloat(0x7F800000u);
+  return uintBitsToFloat((k & 0x80000000u) != 0u ? k & 0x7FFFFFFFu : ~k);
 }
 
 // Linear workgroup index of a 2-D dispatch (the host splits big dispatches into rows of at

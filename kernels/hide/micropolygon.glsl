@@ -72,8 +72,9 @@ Micropolygon hideLoadMicropolygon(uint v00) {
   return m;
 }
 
-// Coverage of sample p: the corner weights (v00, v10, v01, v11) of the covering triangle.
-bool hideCover(Micropolygon m, vec2 p, out vec4 w) {
+// Coverage of sample p: the corner weights (v00, v10, v01, v11) of the covering triangle,
+// and which one it is (0: A, 1: B).
+bool hideCoverTriangle(Micropolygon m, vec2 p, out vec4 w, out uint triangle) {
   // Both triangles are evaluated without branches and the covering one selected.
   float eDiag = hideEdgeAt(m.o2, m.d2, m.sg2, p);
   float a0 = hideEdgeAt(m.o0, m.d0, m.sg0, p), a1 = hideEdgeAt(m.o1, m.d1, m.sg1, p);
@@ -85,7 +86,12 @@ bool hideCover(Micropolygon m, vec2 p, out vec4 w) {
   bool inB = m.keepB && hideInside(b0, m.orientB, m.tieB0) &&
              hideInside(b1, m.orientB, m.tieB1) && hideInside(b2, m.orientB, m.tieB2);
   w = inA ? vec4(a1, a2, 0.0, a0) * m.invA : inB ? vec4(b1, 0.0, b0, b2) * m.invB : vec4(0.0);
+  triangle = inA ? 0u : 1u;
   return inA || inB;
+}
+bool hideCover(Micropolygon m, vec2 p, out vec4 w) {
+  uint triangle;
+  return hideCoverTriangle(m, p, w, triangle);
 }
 
 void hideShade(Micropolygon m, vec4 w, out vec3 c, out vec3 op) {

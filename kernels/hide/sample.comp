@@ -1,17 +1,21 @@
 #version 450
-// resolve() step 3: one invocation per sample of a band of the sampling region. Tests the
-// sample against every candidate micropolygon of its pixel (two triangles each, the shared
-// edge rule of common.glsl) and composites what covers it front to back in (depth, id) order:
-//   - the nearest opaque hit (Oi >= OPAQUE in every channel) hides everything behind it;
+// resolve() step 5, pixels with transparent candidates: one invocation per sample of a band.
+// The candidate lists hold only the transparent micropolygons (some corner Oi < OPAQUE); the
+// nearest opaque micropolygon of the sample was found by raster.comp and shaded by
+// resolve.comp (its depth key and colour are this kernel's starting point). Tests the
+// sample against every candidate of its pixel (two triangles each, the shared edge rule of
+// common.glsl) and composites what covers it front to back in (depth, id) order:
+//   - the nearest opaque hit (Oi >= OPAQUE in every channel, which a "transparent"
+//     micropolygon can also give where its opaque corners dominate) hides what is behind it;
 //   - the MAX_LAYERS nearest transparent hits in front of it are kept sorted;
 //   - when more transparent hits exist, they are found again in depth order by re-scanning
 //     the candidates ("peeling") and merged under the farthest kept layer, until the
 //     accumulated opacity reaches OPAQUE. So the result is exact and does not depend on the
 //     (unordered) candidate lists; the layer array only bounds per-sample memory.
 // Writes premultiplied RGBA and the sample's depth (the nearest layer whose own opacity
-// reaches zThreshold in every channel).
-// Defines from the host: MAX_LAYERS. With ONLY_TRANSPARENT pixels whose candidates are all
-// opaque are left to sample_pixel.comp.
+// reaches zThreshold in every channel) as the high word of its key.
+// Defines from the host: MAX_LAYERS.
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "hide/common.glsl"
 
 layout(local_size_x = 64) in;
@@ -21,8 +25,8 @@ layout(std430, binding = 2) readonly buffer Verts2 { float verts2[]; };
 layout(std430, binding = 3) readonly buffer GridInfo { uvec4 gridInfo[]; };
 layout(std430, binding = 4) readonly buffer Offsets { uint offsets[]; };
 layout(std430, binding = 5) readonly buffer Entries { uint entries[]; };
-layout(std430, binding = 6) writeonly buffer SampleColor { vec4 sampleColor[]; };
-layout(std430, binding = 7) writeonly buffer SampleDepth { float sampleDepth[]; };
+layout(std430, binding = 6) buffer SampleColor { vec4 sampleColor[]; };
+layout(std430, binding = 7) buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 8) buffer Stats { uint stats[]; };
 
 #include "hide/micropolygon.glsl"
@@ -34,13 +38,13 @@ layout(push_constant) uniform Push {
   uint entryBase;   // offsets[] value of the band's first entry
   uint xs, ys, seed;
   float nearClip, farClip, zThreshold;
-  uint jitter, onlyTransparent;
+  uint jitter, pad;
 } pc;
 
 #define OPAQUE HIDE_OPAQUE
 #define INF uintBitsToFloat(0x7F800000u)
 const int MAX_PEEL = 1024;  // bounds the exact merge of layers beyond MAX_LAYERS
-shared uint sharedHits, sharedSamples;
+shared uint sharedHits;
 
 // Layer a is in front of layer b when (z, id) is lexicographically smaller.
 bool inFront(float za, uint ida, float zb, uint idb) { return za < zb || (za == zb && ida < idb); }
@@ -62,7 +66,6 @@ vec3 lo[MAX_LAYERS];
 void main() {
   if (gl_LocalInvocationID.x == 0u) {
     sharedHits = 0u;
-    sharedSamples = 0u;
   }
   barrier();
   uint spp = pc.xs * pc.ys;
@@ -70,13 +73,9 @@ void main() {
   uint pixInBand = gid / spp, s = gid % spp;
   uint hits = 0u;
   bool valid = pixInBand < pc.rows * pc.rw;
-  if (valid && pc.onlyTransparent != 0u) {
+  if (valid) {
     uint pix = (pc.row0 + pixInBand / pc.rw) * pc.rw + pixInBand % pc.rw;
-    uint e0 = offsets[pix] - pc.entryBase, e1 = offsets[pix + 1u] - pc.entryBase;
-    bool anyTransparent = false;
-    for (uint e = e0; e < e1 && !anyTransparent; ++e)
-      anyTransparent = (entries[e] & HIDE_ENTRY_TRANSPARENT) != 0u;
-    valid = anyTransparent;
+    valid = offsets[pix + 1u] != offsets[pix];
   }
   if (valid) {
     uint row = pc.row0 + pixInBand / pc.rw, col = pixInBand % pc.rw;
@@ -84,9 +83,12 @@ void main() {
     uint pix = row * pc.rw + col;
     uint e0 = offsets[pix] - pc.entryBase, e1 = offsets[pix + 1u] - pc.entryBase;
 
-    float zO = INF;  // nearest opaque hit
-    uint idO = HIDE_INVALID;
-    vec3 cO = vec3(0.0);
+    // Nearest opaque hit: raster.comp's winner, or a candidate opaque at this sample.
+    uint64_t key = keys[gid];
+    uint zKeyO = uint(key >> 32);
+    float zO = hideDepthFromKey(zKeyO);
+    uint idO = zKeyO == HIDE_KEY_EMPTY ? HIDE_INVALID : uint(key) >> 1;
+    vec3 cO = sampleColor[gid].rgb;
     int nl = 0;
     bool overflow = false;  // transparent hits beyond the kept layers exist
     for (uint e = e0; e < e1; ++e) {
@@ -195,13 +197,11 @@ void main() {
       if (zOut == INF) zOut = zO;
     }
     sampleColor[gid] = vec4(C, (O.r + O.g + O.b) * (1.0 / 3.0));
-    sampleDepth[gid] = zOut;
+    keys[gid] = uint64_t(zOut == INF ? HIDE_KEY_EMPTY : hideDepthKey(zOut)) << 32;
   }
   if (hits != 0u) atomicAdd(sharedHits, hits);
-  if (valid) atomicAdd(sharedSamples, 1u);
   barrier();
   if (gl_LocalInvocationID.x == 0u) {
-    atomicAdd(stats[2], sharedHits);
-    atomicAdd(stats[3], sharedSamples);
+    if (sharedHits != 0u) atomicAdd(stats[2], sharedHits);
   }
 }

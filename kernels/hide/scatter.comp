@@ -1,6 +1,7 @@
 #version 450
-// resolve() step 2: writes each micropolygon into the candidate list of every pixel of its
-// rectangle, for the pixel rows of the current band. Lists are unordered: the sample pass
+// resolve() step 2: writes each transparent micropolygon into the candidate list of every
+// pixel of its rectangle, for the pixel rows of the current band (opaque ones are
+// rasterised by raster.comp and need no lists). Lists are unordered: the sample pass
 // sorts what it finds by (depth, micropolygon id), so the result does not depend on it.
 #include "hide/common.glsl"
 
@@ -19,7 +20,7 @@ void main() {
   uint id = hideGroupIndex() * 256u + gl_LocalInvocationID.x;
   if (id >= pc.numIds) return;
   uvec2 r = rects[id];
-  if (r.x == HIDE_INVALID) return;
+  if (r.x == HIDE_INVALID || (r.y & HIDE_RECT_TRANSPARENT) == 0u) return;
   uint entry = id | ((r.y & HIDE_RECT_TRANSPARENT) != 0u ? HIDE_ENTRY_TRANSPARENT : 0u);
   uint x0 = r.x & 0xFFFFu, y0 = r.x >> 16, x1 = r.y & 0x7FFFu, y1 = r.y >> 16;
   y0 = max(y0, pc.row0);

@@ -1,8 +1,10 @@
 #version 450
 // resolve() step 1: per micropolygon of the pool: drop it (eye/near plane, beyond far, both
-// triangles culled, outside the sampling region), else record its pixel rectangle and count
-// it in every pixel of that rectangle (the per-pixel candidate lists are built from these
-// counts: prefix sum, then scatter.comp). One invocation per micropolygon slot.
+// triangles culled, outside the sampling region), else record its pixel rectangle. Opaque
+// micropolygons are rasterised straight from their rectangles (raster.comp); transparent
+// ones (some corner Oi < OPAQUE, or every one with pc.allLayered) are counted in every pixel
+// of their rectangle, for the per-pixel candidate lists of the layered compositor (prefix
+// sum, then scatter.comp). One invocation per micropolygon slot.
 #include "include/tessera/shading_abi.h"
 #include "hide/common.glsl"
 
@@ -18,7 +20,7 @@ layout(std430, binding = 6) buffer Stats { uint stats[]; };
 layout(push_constant) uniform Push {
   int rx0, ry0, rw, rh;  // sampling region in pixels (crop window plus the filter margin)
   float nearClip, farClip;
-  uint numSlots, pad;
+  uint numSlots, allLayered;
 } pc;
 
 shared uint sharedVisible, sharedTransparent;
@@ -58,12 +60,13 @@ void main() {
     vec2 rhi = min(floor(hi) - vec2(pc.rx0, pc.ry0), vec2(pc.rw - 1, pc.rh - 1));
     keep = keep && all(lessThanEqual(rlo, rhi));
     if (keep) {
-      bool transparent = !(opaque(v00) && opaque(v00 + 1u) && opaque(v00 + nu) &&
-                           opaque(v00 + nu + 1u));
+      bool transparent = pc.allLayered != 0u || !(opaque(v00) && opaque(v00 + 1u) &&
+                                                  opaque(v00 + nu) && opaque(v00 + nu + 1u));
       uvec2 l = uvec2(rlo), h = uvec2(rhi);
       rect = uvec2(l.x | (l.y << 16), h.x | (h.y << 16) | (transparent ? HIDE_RECT_TRANSPARENT : 0u));
-      for (uint y = l.y; y <= h.y; ++y)
-        for (uint x = l.x; x <= h.x; ++x) atomicAdd(counts[y * uint(pc.rw) + x], 1u);
+      if (transparent)
+        for (uint y = l.y; y <= h.y; ++y)
+          for (uint x = l.x; x <= h.x; ++x) atomicAdd(counts[y * uint(pc.rw) + x], 1u);
       atomicAdd(sharedVisible, 1u);
       if (transparent) atomicAdd(sharedTransparent, 1u);
     }

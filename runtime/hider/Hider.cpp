@@ -20,7 +20,9 @@ namespace {
 constexpr uint32_t kPoolVerts = TSL_MAX_GRID_POINTS;  // vertex slots per pooled grid
 // Bytes per vertex in each of the three pool buffers (kernels/hide/common.glsl).
 constexpr size_t kVertexBytes[3] = {16, 16, 4};
-constexpr size_t kSampleBytes = 20;  // vec4 colour + float depth
+// Per sample of a band: the 64-bit opaque depth key (raster.comp; its high word is the
+// sample's output depth after sample.comp) + vec4 colour.
+constexpr size_t kSampleBytes = 24;
 
 struct ProjectPush {
   float rows[16];
@@ -29,7 +31,17 @@ struct ProjectPush {
 struct SetupPush {
   int32_t rx0, ry0, rw, rh;
   float nearClip, farClip;
-  uint32_t numSlots, pad;
+  uint32_t numSlots, allLayered;
+};
+struct RasterPush {
+  int32_t rx0, ry0;
+  uint32_t rw, row0, row1, numSlots, seed, jitter;
+  float nearClip, farClip;
+  uint32_t pad[2];
+};
+struct ResolvePush {
+  int32_t rx0, ry0;
+  uint32_t rw, row0, rows, seed, jitter, pad;
 };
 struct ScanPush {
   uint32_t n, pad[3];
@@ -45,7 +57,7 @@ struct SamplePush {
   int32_t rx0, ry0;
   uint32_t rw, row0, rows, entryBase, xs, ys, seed;
   float nearClip, farClip, zThreshold;
-  uint32_t jitter, onlyTransparent;
+  uint32_t jitter, pad;
 };
 struct FilterPush {
   int32_t rx0, ry0;
@@ -54,8 +66,6 @@ struct FilterPush {
   uint32_t jitter;
 };
 
-// Pixels with at most this many samples take the per-pixel fast path for opaque pixels.
-constexpr int kMaxPixelPathSamples = 64;
 constexpr size_t kStatsBytes = 32;
 
 uint32_t ceilDiv(uint64_t a, uint64_t b) {
@@ -98,17 +108,15 @@ class HiderImpl final : public Hider {
     rowOffsets_ = kernel(ctx_, "hide/row_offsets.comp", "", 2, sizeof(RowPush));
     scatter_ = kernel(ctx_, "hide/scatter.comp", "", 4, sizeof(ScatterPush));
     const int spp = opt_.xsamples * opt_.ysamples;
-    // The per-sample compositor is built when a frame has transparent candidates (or the
-    // pixel path cannot take the sample count): its pipeline is the costliest of the hider's
-    // (~50-100 ms on lavapipe) and opaque frames never run it.
+    // The per-sample compositor is built when a frame has transparent candidates: its
+    // pipeline is the costliest of the hider's (~50-100 ms on lavapipe) and opaque frames
+    // never run it.
     sampleDefines_ = layersDef;
-    if (spp > kMaxPixelPathSamples) sampleKernel();
-    if (spp <= kMaxPixelPathSamples)
-      samplePixel_ = kernel(ctx_, "hide/sample_pixel.comp",
-                            "#define XS " + std::to_string(opt_.xsamples) + "u\n#define YS " +
-                                std::to_string(opt_.ysamples) + "u\n#define SPP " +
-                                std::to_string(spp) + "u\n",
-                            9, sizeof(SamplePush));
+    const std::string strata = "#define XS " + std::to_string(opt_.xsamples) + "u\n#define YS " +
+                               std::to_string(opt_.ysamples) + "u\n#define SPP " +
+                               std::to_string(spp) + "u\n";
+    raster_ = kernel(ctx_, "hide/raster.comp", strata, 7, sizeof(RasterPush));
+    resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 8, sizeof(ResolvePush));
     filter_ = kernel(ctx_, "filter/filter.comp",
                      "#define FILTER " + std::to_string(filterId_) + "\n#define XS " +
                          std::to_string(opt_.xsamples) + "u\n#define YS " +
@@ -183,9 +191,14 @@ class HiderImpl final : public Hider {
       if (slots_ == 0) cmd->fill(gridInfo_, 0, gridInfo_.size(), 0);
       cmd->barrier();
       cmd->beginPass("hide.setup");
-      SetupPush sp{
-          regionX0_, regionY0_, int32_t(rw), int32_t(rh), opt_.camera.nearClip, opt_.camera.farClip,
-          slots_,    0};
+      SetupPush sp{regionX0_,
+                   regionY0_,
+                   int32_t(rw),
+                   int32_t(rh),
+                   opt_.camera.nearClip,
+                   opt_.camera.farClip,
+                   slots_,
+                   opt_.opaqueRaster ? 0u : 1u};
       vk::BufferRange sb[] = {verts_[0], verts_[1], verts_[2], gridInfo_, rects, offsets, statsBuf};
       dispatch2D(*cmd, *setup_, sb, &sp, sizeof(sp), numSlots);
       cmd->endPass();
@@ -254,7 +267,8 @@ class HiderImpl final : public Hider {
     vk::Buffer entries = ctx_.createBuffer(
         std::max<uint64_t>(1, scatterOnce ? allEntries : maxBandEntries) * 4, "hider.entries");
     vk::Buffer sampleColor = ctx_.createBuffer(maxBandSamples * 16, "hider.sampleColor");
-    vk::Buffer sampleDepth = ctx_.createBuffer(maxBandSamples * 4, "hider.sampleDepth");
+    vk::Buffer sampleKeys = ctx_.createBuffer(maxBandSamples * 8, "hider.sampleKeys");
+    vk::Buffer pixelFlags = ctx_.createBuffer(regionPixels * 4, "hider.pixelFlags");
     vk::Buffer outColor = ctx_.createBuffer(pixels * 16, "hider.outColor");
     vk::Buffer outDepth = ctx_.createBuffer(pixels * 4, "hider.outDepth");
 
@@ -269,37 +283,65 @@ class HiderImpl final : public Hider {
       cmd->endPass();
       cmd->barrier();
     };
-    if (scatterOnce) scatter(0, rh, 0);
+    // Only transparent micropolygons have candidate lists.
+    const bool lists = anyTransparent && allEntries > 0;
+    if (lists && scatterOnce) scatter(0, rh, 0);
     for (const Band& b : bands) {
       uint32_t row0 = b.out0, row1 = b.out1 + 2 * my_;  // region rows sampled
       uint32_t entryBase = scatterOnce ? 0u : rowStart[row0];
-      if (!scatterOnce) scatter(row0, row1, entryBase);
-      cmd->beginPass("hide.sample");
-      SamplePush smp{regionX0_,
+      if (lists && !scatterOnce) scatter(row0, row1, entryBase);
+      const uint64_t bandPixels = uint64_t(row1 - row0) * rw;
+      stats_.samples += bandPixels * spp;
+      cmd->fill(sampleKeys, 0, bandPixels * spp * 8, 0xFFFFFFFFu);
+      cmd->fill(pixelFlags, size_t(row0) * rw * 4, bandPixels * 4, 0);
+      cmd->barrier();
+      cmd->beginPass("hide.raster");
+      RasterPush rsp{regionX0_,
                      regionY0_,
                      rw,
                      row0,
-                     row1 - row0,
-                     entryBase,
-                     uint32_t(opt_.xsamples),
-                     uint32_t(opt_.ysamples),
+                     row1,
+                     slots_,
                      opt_.seed,
+                     opt_.jitter ? 1u : 0u,
                      opt_.camera.nearClip,
                      opt_.camera.farClip,
-                     opt_.zThreshold,
-                     opt_.jitter ? 1u : 0u,
-                     0u};
-      vk::BufferRange smb[] = {verts_[0], verts_[1],   verts_[2],   gridInfo_, offsets,
-                               entries,   sampleColor, sampleDepth, statsBuf};
-      const uint64_t bandPixels = uint64_t(row1 - row0) * rw;
-      if (samplePixel_) {
-        dispatch2D(*cmd, *samplePixel_, smb, &smp, sizeof(smp), ceilDiv(bandPixels, 64));
-        smp.onlyTransparent = 1;
-      }
-      if (!samplePixel_ || anyTransparent)
-        dispatch2D(*cmd, sampleKernel(), smb, &smp, sizeof(smp), ceilDiv(bandPixels * spp, 64));
+                     {0, 0}};
+      vk::BufferRange rsb[] = {verts_[0], verts_[1],  verts_[2], gridInfo_,
+                               rects,     sampleKeys, statsBuf};
+      dispatch2D(*cmd, *raster_, rsb, &rsp, sizeof(rsp), slots_);
       cmd->endPass();
       cmd->barrier();
+      cmd->beginPass("hide.resolve");
+      ResolvePush rvp{regionX0_, regionY0_, rw, row0, row1 - row0, opt_.seed, opt_.jitter ? 1u : 0u,
+                      0};
+      vk::BufferRange rvb[] = {verts_[0], verts_[1],  verts_[2],   gridInfo_,
+                               offsets,   sampleKeys, sampleColor, pixelFlags};
+      dispatch2D(*cmd, *resolve_, rvb, &rvp, sizeof(rvp), ceilDiv(bandPixels * spp, 64));
+      cmd->endPass();
+      cmd->barrier();
+      if (lists) {
+        cmd->beginPass("hide.sample");
+        SamplePush smp{regionX0_,
+                       regionY0_,
+                       rw,
+                       row0,
+                       row1 - row0,
+                       entryBase,
+                       uint32_t(opt_.xsamples),
+                       uint32_t(opt_.ysamples),
+                       opt_.seed,
+                       opt_.camera.nearClip,
+                       opt_.camera.farClip,
+                       opt_.zThreshold,
+                       opt_.jitter ? 1u : 0u,
+                       0u};
+        vk::BufferRange smb[] = {verts_[0], verts_[1],   verts_[2],  gridInfo_, offsets,
+                                 entries,   sampleColor, sampleKeys, statsBuf};
+        dispatch2D(*cmd, sampleKernel(), smb, &smp, sizeof(smp), ceilDiv(bandPixels * spp, 64));
+        cmd->endPass();
+        cmd->barrier();
+      }
       cmd->beginPass("filter");
       FilterPush fp{regionX0_,
                     regionY0_,
@@ -316,7 +358,7 @@ class HiderImpl final : public Hider {
                     opt_.xwidth,
                     opt_.ywidth,
                     opt_.jitter ? 1u : 0u};
-      vk::BufferRange fb[] = {sampleColor, sampleDepth, outColor, outDepth, offsets};
+      vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, pixelFlags};
       dispatch2D(*cmd, *filter_, fb, &fp, sizeof(fp),
                  ceilDiv(uint64_t(b.out1 - b.out0) * image.width, 64));
       cmd->endPass();
@@ -332,7 +374,6 @@ class HiderImpl final : public Hider {
     ctx_.download(outDepth, image.z.data(), pixels * 4);
     ctx_.download(statsBuf, counters, kStatsBytes);
     stats_.sampleHits += counters[2];
-    stats_.samples += counters[3];
     return finish(image);
   }
 
@@ -413,7 +454,7 @@ class HiderImpl final : public Hider {
   }
   std::string sampleDefines_;
   std::shared_ptr<vk::Pipeline> project_, setup_, scan_, scanAdd_, rowOffsets_, scatter_, sample_,
-      samplePixel_, filter_;
+      raster_, resolve_, filter_;
   vk::Buffer verts_[3], gridInfo_;
   std::vector<vk::Buffer> retired_;
   uint32_t slots_ = 0, capacity_ = 0;

@@ -36,13 +36,15 @@
 // memory is bounded whatever the image size and pixel samples.
 //
 // Passes of resolve() (kernels/hide, kernels/filter): setup (clip, cull, pixel rectangle of
-// each micropolygon, per-pixel counts) -> prefix sum -> per band: scatter (per-pixel candidate
-// lists; the "buckets" are single pixels) -> sample (sample_pixel.comp: one invocation per
-// pixel tests every candidate against all the pixel's samples, for pixels whose candidates
-// are all opaque; sample.comp: one invocation per sample with depth-sorted layers, for the
-// others) -> filter (one invocation per output pixel). Depth output: per pixel, the nearest
-// sample depth of the pixel's own samples ("min" depth filter), from the nearest layer whose
-// opacity reaches zThreshold; +inf where nothing was hit.
+// each micropolygon, per-pixel counts of the transparent ones) -> prefix sum -> per band:
+// raster (raster.comp: one invocation per opaque micropolygon walks the samples of its
+// bound, 64-bit atomicMin of (depth, id) per sample) -> resolve (resolve.comp: per pixel,
+// interpolates Ci of each sample's winner) -> only where transparent micropolygons exist:
+// scatter (per-pixel candidate lists of the transparent ones; the "buckets" are single
+// pixels) and sample (sample.comp: one invocation per sample, depth-sorted layers in front of
+// the opaque winner) -> filter (one invocation per output pixel). Depth output: per pixel, the
+// nearest sample depth of the pixel's own samples ("min" depth filter), from the nearest layer
+// whose opacity reaches zThreshold; +inf where nothing was hit.
 #pragma once
 
 #include <array>
@@ -86,6 +88,9 @@ struct HiderOptions {
   // Candidate lists are built for the whole frame at once when they fit sampleMemoryBytes,
   // else per band (frames whose lists do not fit); false forces the per-band path (tests).
   bool scatterOnce = true;
+  // Opaque micropolygons are rasterised (raster.comp) instead of going through candidate
+  // lists; false sends every micropolygon through the layered compositor (tests compare).
+  bool opaqueRaster = true;
   // Called from resolve() as bands of bucket rows finish (fraction of output rows done, up
   // to 1); when set, each band is submitted on its own (for --progress).
   std::function<void(float)> progress;

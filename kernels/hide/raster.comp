@@ -1,0 +1,97 @@
+#version 450
+// resolve() step 3, opaque micropolygons: one invocation per micropolygon (one workgroup per
+// pooled grid, invocation k = the micropolygon whose corner is vertex k, as setup.comp). It
+// walks the samples of its pixel rectangle that lie in the band, and only the strata that its
+// raster bound reaches, tests each with the same inside test, shared-edge rule and depth
+// interpolation as the layered compositor (micropolygon.glsl), and keeps the nearest hit per
+// sample with a 64-bit atomicMin of (depth key << 32 | micropolygon name << 1 | triangle)
+// (common.glsl).
+// resolve.comp then interpolates Ci for the winners. No per-pixel candidate lists: the cost
+// is one set-up per micropolygon plus a few edge tests per covered stratum.
+// Defines from the host: XS, YS (PixelSamples), SPP = XS * YS.
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require
+#include "hide/common.glsl"
+
+layout(local_size_x = 256) in;
+layout(std430, binding = 0) readonly buffer Verts0 { vec4 verts0[]; };
+layout(std430, binding = 1) readonly buffer Verts1 { vec4 verts1[]; };
+layout(std430, binding = 2) readonly buffer Verts2 { float verts2[]; };
+layout(std430, binding = 3) readonly buffer GridInfo { uvec4 gridInfo[]; };
+layout(std430, binding = 4) readonly buffer Rects { uvec2 rects[]; };
+layout(std430, binding = 5) buffer Keys { uint64_t keys[]; };
+layout(std430, binding = 6) buffer Stats { uint stats[]; };
+
+#include "hide/micropolygon.glsl"
+
+layout(push_constant) uniform Push {
+  int rx0, ry0;     // sampling region origin (pixels, full image)
+  uint rw;          // region width
+  uint row0, row1;  // band: region rows [row0, row1)
+  uint numSlots, seed, jitter;
+  float nearClip, farClip;
+  uint pad0, pad1;
+} pc;
+
+shared uint sharedHits;
+
+// Strata [s0, s1] of one axis (region-relative, n per pixel) that the bound [lo, hi] can
+// reach, clamped to the pixels [q0, q1]. Widened by a margin that covers the rounding of the
+// sample positions, so no sample inside the bound is skipped (skipping is only an
+// optimisation: the inside test decides).
+ivec2 strataRange(float lo, float hi, int origin, uint q0, uint q1, uint n) {
+  float margin = 0.05 + float(n) * (max(abs(lo), abs(hi)) + 1.0) * 4.0e-7;
+  int s0 = int(floor((lo - float(origin)) * float(n) - margin));
+  int s1 = int(floor((hi - float(origin)) * float(n) + margin));
+  return ivec2(max(s0, int(q0 * n)), min(s1, int(q1 * n + n - 1u)));
+}
+
+void main() {
+  uint slot = hideGroupIndex();
+  uint k = gl_LocalInvocationID.x;
+  if (k == 0u) sharedHits = 0u;
+  barrier();
+  uint hits = 0u;
+  uint v00 = slot * HIDE_POOL_VERTS + k;
+  uvec2 r = slot < pc.numSlots ? rects[v00] : uvec2(HIDE_INVALID);
+  bool live = r.x != HIDE_INVALID && (r.y & HIDE_RECT_TRANSPARENT) == 0u;
+  uint x0 = r.x & 0xFFFFu, y0 = max(r.x >> 16, pc.row0);
+  uint x1 = r.y & 0x7FFFu, y1 = min(r.y >> 16, pc.row1 - 1u);
+  if (live && y0 <= y1) {
+    Micropolygon m = hideLoadMicropolygon(v00);
+    uint nu = m.nu;
+    vec2 p00 = verts0[v00].xy, p10 = verts0[v00 + 1u].xy;
+    vec2 p01 = verts0[v00 + nu].xy, p11 = verts0[v00 + nu + 1u].xy;
+    vec2 lo = min(min(p00, p10), min(p01, p11)), hi = max(max(p00, p10), max(p01, p11));
+    bool jitter = pc.jitter != 0u;
+    ivec2 gx = strataRange(lo.x, hi.x, pc.rx0, x0, x1, XS);
+    ivec2 gy = strataRange(lo.y, hi.y, pc.ry0, y0, y1, YS);
+    // One flat loop over the strata of the bound: lanes of a SIMD group then run
+    // max(count) iterations instead of the product of four nested maxima.
+    int w = gx.y - gx.x + 1, n = w * (gy.y - gy.x + 1);
+    if (w <= 0) n = 0;
+    int i = gx.x, j = gy.x;
+    for (int t = 0; t < n; ++t) {
+      uint x = uint(i) / XS, y = uint(j) / YS, sx = uint(i) % XS, sy = uint(j) % YS;
+      if (++i > gx.y) {
+        i = gx.x;
+        ++j;
+      }
+      int px = pc.rx0 + int(x), py = pc.ry0 + int(y);
+      uint s = sy * XS + sx;
+      vec2 p = hideSamplePositionFromHash(px, py, hidePixelHash(px, py, pc.seed), s, sx, sy, XS,
+                                          YS, jitter);
+      vec4 wts;
+      uint triangle;
+      if (!hideCoverTriangle(m, p, wts, triangle)) continue;
+      ++hits;
+      float z = dot(wts, m.z);
+      if (z >= pc.nearClip && z <= pc.farClip)
+        atomicMin(keys[((y - pc.row0) * pc.rw + x) * SPP + s],
+                  (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle));
+    }
+  }
+  if (hits != 0u) atomicAdd(sharedHits, hits);
+  barrier();
+  if (k == 0u && sharedHits != 0u) atomicAdd(stats[2], sharedHits);
+}
