@@ -1,5 +1,7 @@
 #include "Codegen.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -143,12 +145,22 @@ class Gen {
       }
     }
     header += std::string(abiG) + "\n";
+    if (gridWords_ + lightWords_ > 0) {
+      header += "#define TSL_GRID_UNIFORM_WORDS " + u32(gridWords_) + "\n";
+      header += "#define TSL_LIGHT_UNIFORM_WORDS " + u32(lightWords_) + "\n";
+      header +=
+          "layout(std430, set = 0, binding = 8) buffer TslUniforms { uint tsl_uniforms[]; };\n";
+    }
     header += "layout(local_size_x = 256, local_size_y = 1, local_size_z = 1) in;\n";
     header += privateGlobals();
     for (auto& s : moduleVars_) header += s;
     std::string helpers = helperFunctions();
     std::string prelude = preludeFor(helpers + all + header);
-    if (g_.queries) *g_.queries = queries_.queries();
+    if (g_.queries) {
+      *g_.queries = queries_.queries();
+      g_.queries->uniforms.gridWords = gridWords_;
+      g_.queries->uniforms.lightWords = lightWords_;
+    }
     return header + prelude + helpers + all;
   }
 
@@ -205,6 +217,25 @@ class Gen {
   std::vector<std::string> masks_;
   std::vector<std::string>* hoist_ = nullptr;  // statements evaluated before the current one
   bool funcMasked_ = false;                    // the function body runs with tsl_rt/tsl_rv
+
+  // ---- Uniform prologue (shading_abi.h) ------------------------------------------------
+  // SL's uniform expressions are computed once per grid, as PRMan's interpreter runs uniform
+  // ops once per grid: a specialised shader's uniform locals and its costly uniform
+  // sub-expressions (calls, space transforms) of uniform parameters and constants become
+  // values of the prologue, which a dispatch of the same kernel (pc.prologue = 1) computes
+  // per grid (lights: per light instance) into uniforms[]; every point then reads them.
+  struct UniformValue {
+    Type type;
+    std::string code;      // GLSL of the value, in the shader's own names
+    const VarDecl* local;  // the shader local it initialises, or null
+    uint32_t offset;       // word offset from tsl_ub (uniformBase())
+  };
+  bool hoistOn_ = false;                     // generating a specialised shader's body
+  std::vector<UniformValue> uniformValues_;  // of the shader being generated
+  std::set<const VarDecl*> hoistedLocals_;   // its locals whose value is in the prologue
+  uint32_t memberWords_ = 0;                 // words of the shader being generated
+  uint32_t gridWords_ = 0, lightWords_ = 0;  // per grid (all members), per light instance
+  std::set<std::string> prologues_;          // shader functions that have a *_uniforms
   std::string guard() const {
     if (masks_.empty()) return "true";
     std::string g;
@@ -225,6 +256,7 @@ class Gen {
   // ------------------------------------------------------------------------------------
   std::string privateGlobals() {
     return "TslGrid tsl_grid;\nuint tsl_k, tsl_kc, tsl_n, tsl_shaderMat, tsl_curLightType;\n"
+           "uint tsl_gu, tsl_luBase, tsl_curLight;\n"
            "bool tsl_lit;\nvec3 tsl_lightAxis;\nuint tsl_rng;\n"
            "vec3 g_P, g_N, g_Ng, g_dPdu, g_dPdv, g_Cs, g_Os, g_Ci, g_Oi, g_I, g_E, g_dPdtime;\n"
            "float g_u, g_v, g_du, g_dv, g_s, g_t, g_ncomps, g_time, g_dtime, g_alpha;\n"
@@ -301,9 +333,20 @@ class Gen {
       std::string body = ind() + "tsl_lit = false;\n";
       if (kind_ != ShaderKind::Light) body += ind() + "tsl_shaderMat = tsl_params[tsl_pb];\n";
       body += paramLoads(f);
+      uniformValues_.clear();
+      hoistedLocals_.clear();
+      memberWords_ = 0;
+      hoistOn_ = g_.hoistUniforms && cur_->values != nullptr;
       body += functionBody(f, rootMasked, "");
+      hoistOn_ = false;
       if (kind_ == ShaderKind::Light) body += ind() + "return tsl_lit;\n";
-      return sig + " {\n" + body + "}\n";
+      if (!uniformValues_.empty()) body = ind() + "uint tsl_ub = " + uniformBase() + ";\n" + body;
+      std::string out = sig + " {\n" + body + "}\n" + uniformPrologue(f);
+      if (kind_ == ShaderKind::Light)
+        lightWords_ = std::max(lightWords_, memberWords_);
+      else
+        gridWords_ += memberWords_;
+      return out;
     }
     auto signature = [&](const std::string& name, bool maskParam) {
       std::string sig = glslType(f->ret) + " " + name + "(";
@@ -410,6 +453,178 @@ class Gen {
     for (auto& a : e->args)
       if (!gridUniform(a.get())) return false;
     return true;
+  }
+
+  // ---- Uniform prologue: what goes in, and how it is read back ----------------------------
+  static bool prologueType(const Type& t) {
+    return t.arraySize == 0 &&
+           (t.kind == TypeKind::Float || t.kind == TypeKind::Matrix || t.isTriple());
+  }
+  static uint32_t prologueWords(const Type& t) {
+    return t.kind == TypeKind::Matrix ? 16 : t.isTriple() ? 3 : 1;
+  }
+  // The same for every point of a grid (lights: of every grid) and computable without them:
+  // literals, uniform parameters read from the block (not bound to rows on this instance), E,
+  // ncomps, time, dtime, locals already in the prologue, and pure built-ins of those.
+  bool prologueValue(const Expr* e) const {
+    switch (e->kind) {
+      case ExprKind::Number:
+      case ExprKind::String:
+        return true;
+      case ExprKind::Ident: {
+        const VarDecl* v = e->var;
+        if (!v) return false;
+        if (v->role == VarRole::ShaderParam)
+          return !v->declVarying && !v->output && cur_->values &&
+                 !cur_->values->rows.count(v->name);
+        if (v->role == VarRole::Global && v->moduleScope)
+          return v->name == "E" || v->name == "ncomps" || v->name == "time" || v->name == "dtime";
+        return v->role == VarRole::Local && hoistedLocals_.count(v) > 0;
+      }
+      case ExprKind::Call: {
+        if (e->func || e->builtin < 0 || e->type.kind == TypeKind::Void) return false;
+        const BuiltinOverload& o = builtinTable()[e->builtin];
+        if (o.flags &
+            (kVaryingResult | kDeriv | kLighting | kInIlluminance | kOutputFirst | kOutputLast))
+          return false;
+        static const std::set<std::string> pureSpecial = {"transform",  "vtransform", "ntransform",
+                                                          "ctransform", "noise",      "pnoise",
+                                                          "cellnoise",  "spline",     "filterstep"};
+        if ((o.flags & kSpecial) && !pureSpecial.count(o.name)) return false;
+        break;
+      }
+      case ExprKind::Assign:
+      case ExprKind::IncDec:
+        return false;
+      default:
+        break;
+    }
+    for (auto& a : e->args)
+      if (!prologueValue(a.get())) return false;
+    return true;
+  }
+  // Worth a prologue slot: a call or a space transform somewhere inside (plain arithmetic on
+  // parameters costs about what reading the slot back costs).
+  static bool costly(const Expr* e) {
+    if (e->kind == ExprKind::Call || (e->kind == ExprKind::Cast && e->hasSpace)) return true;
+    for (auto& a : e->args)
+      if (costly(a.get())) return true;
+    return false;
+  }
+  // A local of the shader itself with one definition (its initialiser) of prologue values.
+  bool gridConstantLocal(const VarDecl* v) const {
+    return v->role == VarRole::Local && v->owner == func_ && !v->assigned && !v->anyPointAssign &&
+           v->init && prologueType(v->type) && prologueValue(v->init.get());
+  }
+  // The generated code really is per-grid (per-light) state only: the predicates above work
+  // on the SL tree; this checks the GLSL it became (helpers that read points, lanes or, for a
+  // light, the grid).
+  bool prologueSafe(const std::string& code) const {
+    bool light = kind_ == ShaderKind::Light;
+    for (size_t i = 0; i < code.size();) {
+      char c = code[i];
+      if (!(std::isalpha(static_cast<unsigned char>(c)) || c == '_')) {
+        ++i;
+        continue;
+      }
+      size_t j = i;
+      while (j < code.size() &&
+             (std::isalnum(static_cast<unsigned char>(code[j])) || code[j] == '_'))
+        ++j;
+      std::string t = code.substr(i, j - i);
+      i = j;
+      static const std::set<std::string> lane = {
+          "tsl_k",  "tsl_kc",  "tsl_n",      "tsl_rng", "tsl_rf",        "tsl_rv",
+          "tsl_rm", "tsl_lit", "tsl_points", "barrier", "tsl_lightAxis", "tsl_curLightType"};
+      if (lane.count(t) || t.rfind("gl_", 0) == 0 || t.rfind("subgroup", 0) == 0 ||
+          t.rfind("l_", 0) == 0 || t.rfind("tsl_anyPoint", 0) == 0)
+        return false;
+      if (t.rfind("g_", 0) == 0 && t != "g_E" && t != "g_time" && t != "g_dtime" && t != "g_ncomps")
+        return false;
+      if (light && (t == "tsl_grid" || t == "tsl_toSpaceDyn" || t == "tsl_query" ||
+                    t.rfind("tsl_q", 0) == 0))
+        return false;
+    }
+    return true;
+  }
+  // `e` as a value of the prologue: its slot's read-back (or, when its code is not prologue-
+  // safe, the code itself).
+  std::string uniformValue(Expr* e, const Type& t, const VarDecl* local) {
+    return uniformCode(
+        t, [&] { return local ? ex(e, t) : exNatural(e); }, local);
+  }
+  // The same for code the generator writes itself (gen() runs with the prologue off).
+  std::string uniformCode(const Type& t, const std::function<std::string()>& gen,
+                          const VarDecl* local = nullptr) {
+    hoistOn_ = false;
+    std::vector<std::string>* savedHoist = hoist_;
+    hoist_ = nullptr;
+    std::string code = gen();
+    hoist_ = savedHoist;
+    hoistOn_ = true;
+    if (!prologueSafe(code)) return code;
+    bool light = kind_ == ShaderKind::Light;
+    uint32_t off = (light ? 0 : gridWords_) + memberWords_;
+    memberWords_ += prologueWords(t);
+    uniformValues_.push_back({t, code, local, off});
+    if (local) hoistedLocals_.insert(local);
+    return uniformLoad(t, off);
+  }
+  // tsl_ub, the shader's base in tsl_uniforms[]: its grid's slot, or its light instance's.
+  std::string uniformBase() const {
+    return kind_ == ShaderKind::Light ? "tsl_luBase + tsl_curLight * TSL_LIGHT_UNIFORM_WORDS"
+                                      : "tsl_gu";
+  }
+  static std::string uniformLoad(const Type& t, uint32_t off) {
+    auto w = [&](int i) {
+      return "uintBitsToFloat(tsl_uniforms[tsl_ub + " + u32(off + uint32_t(i)) + "])";
+    };
+    if (t.kind == TypeKind::Float) return w(0);
+    if (t.isTriple()) return "vec3(" + w(0) + ", " + w(1) + ", " + w(2) + ")";
+    std::string m = "mat4(";
+    for (int i = 0; i < 16; ++i) m += (i ? ", " : "") + w(i);
+    return m + ")";
+  }
+  static std::string uniformStore(const Type& t, uint32_t off, const std::string& v) {
+    std::string s;
+    auto w = [&](int i, const std::string& x) {
+      s +=
+          "  tsl_uniforms[tsl_ub + " + u32(off + uint32_t(i)) + "] = floatBitsToUint(" + x + ");\n";
+    };
+    if (t.kind == TypeKind::Float) {
+      w(0, v);
+    } else if (t.isTriple()) {
+      for (int i = 0; i < 3; ++i) w(i, v + "[" + std::to_string(i) + "]");
+    } else {
+      for (int i = 0; i < 16; ++i)
+        w(i, v + "[" + std::to_string(i / 4) + "][" + std::to_string(i % 4) + "]");
+    }
+    return s;
+  }
+  // `void <shader>_uniforms(uint tsl_pb)`: the shader's parameters, then its prologue values in
+  // program order (a value may use the locals before it), each stored in its slot.
+  std::string uniformPrologue(FuncDecl* f) {
+    if (uniformValues_.empty()) return "";
+    prologues_.insert(f->glsl);
+    indent_ = 1;
+    std::string s = "void " + f->glsl + "_uniforms(uint tsl_pb) {\n";
+    if (kind_ != ShaderKind::Light) s += "  tsl_shaderMat = tsl_params[tsl_pb];\n";
+    s += "  uint tsl_ub = " + uniformBase() + ";\n";
+    s += paramLoads(f);
+    std::set<const VarDecl*> declared;
+    for (const UniformValue& u : uniformValues_) {
+      std::string name;
+      if (u.local) {
+        name = u.local->glsl;
+        bool decl = !u.local->moduleScope && declared.insert(u.local).second;
+        s += "  " + (decl ? glslType(u.type) + " " : std::string()) + name + " = " + u.code + ";\n";
+      } else {
+        name = tmp("u");
+        s += "  " + glslType(u.type) + " " + name + " = " + u.code + ";\n";
+      }
+      s += uniformStore(u.type, u.offset, name);
+    }
+    return s + "}\n";
   }
 
   std::string formalDecl(const Type& t, const std::string& name) {
@@ -942,7 +1157,8 @@ class Gen {
       return out;
     }
     if (v->init) {
-      std::string val = ex(v->init.get(), v->type);
+      std::string val = hoistOn_ && gridConstantLocal(v) ? uniformValue(v->init.get(), v->type, v)
+                                                         : ex(v->init.get(), v->type);
       out += ind() + (v->moduleScope ? v->glsl : prefix) + " = " + val + ";\n";
     } else if (!v->moduleScope) {
       // SL leaves it undefined; zero keeps GLSL deterministic.
@@ -1012,6 +1228,9 @@ class Gen {
       if (e->type.is(TypeKind::String) && folder().str(e, &fs)) return u32(intern(fs));
       if (e->type.is(TypeKind::Bool) && folder().truth(e, &fb)) return fb ? "true" : "false";
     }
+    if (hoistOn_ && e->kind != ExprKind::Ident && prologueType(e->type) && prologueValue(e) &&
+        costly(e))
+      return uniformValue(e, e->type, nullptr);
     switch (e->kind) {
       case ExprKind::Number:
         return flt(e->number);
@@ -1785,10 +2004,20 @@ class Gen {
     out += withHoist(hoisted);
     out += ind() + (masked ? "if (" + guard() + ") " : "") + setL + "\n";
     if (!axisX.empty()) {
-      std::string ax = tmp("axis"), ang = tmp("angle");
-      out += ind() + "vec3 " + ax + " = tsl_normalize(" + axisX + ");\n";
-      out += ind() + "float " + ang + " = " + angX + ";\n";
-      test = "dot(tsl_normalize(l_L), " + ax + ") >= cos(" + ang + ")";
+      std::string axis = "tsl_normalize(" + axisX + ")", cosAngle = "cos(" + angX + ")";
+      if (hoistOn_ && prologueValue(s->exprs[1].get()) && prologueValue(s->exprs[2].get())) {
+        // The cone of a light instance: its axis and cosine once per light, not per point.
+        axis = uniformCode(Type(TypeKind::Vector), [&] {
+          return "tsl_normalize(" + ex(s->exprs[1].get(), Type(TypeKind::Vector)) + ")";
+        });
+        cosAngle = uniformCode(Type(TypeKind::Float), [&] {
+          return "cos(" + ex(s->exprs[2].get(), Type(TypeKind::Float)) + ")";
+        });
+      }
+      std::string ax = tmp("axis"), cosAng = tmp("cosangle");
+      out += ind() + "vec3 " + ax + " = " + axis + ";\n";
+      out += ind() + "float " + cosAng + " = " + cosAngle + ";\n";
+      test = "dot(tsl_normalize(l_L), " + ax + ") >= " + cosAng;
     }
     if (masked) {
       std::string ok = tmp("lit");
@@ -1835,6 +2064,7 @@ class Gen {
     s += "bool tsl_callLight(uint li, vec3 ps, vec3 axis) {\n"
          "  TslLight lt = tsl_lights[li];\n"
          "  tsl_curLightType = lt.shaderType;\n"
+         "  tsl_curLight = li;\n"
          "  l_Ps = ps; l_P = ps; l_L = vec3(0.0); l_Cl = vec3(0.0); l_Ol = vec3(0.0);\n"
          "  tsl_lightAxis = axis;\n"
          "  uint savedMat = tsl_shaderMat;\n"
@@ -2000,8 +2230,49 @@ class Gen {
     return s;
   }
 
+  // The prologue dispatch (pc.prologue = 1): invocation i < numGrids computes grid i's
+  // values, invocation numGrids + l light instance l's (shading_abi.h).
+  std::string prologueMain() {
+    std::string s =
+        "  if (tsl_pc.prologue != 0u) {\n"
+        "    uint id = gl_GlobalInvocationID.x;\n"
+        "    tsl_k = 0u;\n    tsl_kc = 0u;\n    tsl_n = 1u;\n"
+        "    tsl_shaderMat = TSL_MATRIX_IDENTITY;\n    tsl_curLightType = 0u;\n"
+        "    g_E = vec3(0.0);\n    g_ncomps = 3.0;\n"
+        "    g_time = tsl_pc.time;\n    g_dtime = tsl_pc.dtime;\n"
+        "    tsl_luBase = tsl_pc.uniformBase + tsl_pc.numGrids * TSL_GRID_UNIFORM_WORDS;\n"
+        "    if (tsl_pc.numGrids == 0u) return;\n"
+        "    if (id < tsl_pc.numGrids) {\n"
+        "      tsl_grid = tsl_grids[tsl_pc.firstGrid + id];\n"
+        "      tsl_gu = tsl_pc.uniformBase + id * TSL_GRID_UNIFORM_WORDS;\n";
+    for (auto [m, pb] :
+         {std::pair{g_.displacement, "displacementParams"}, std::pair{g_.surface, "surfaceParams"},
+          std::pair{g_.atmosphere, "atmosphereParams"}})
+      if (m && prologues_.count(m->module->shader->glsl))
+        s += std::string("      if (tsl_grid.") + pb + " != TSL_NONE) " + m->module->shader->glsl +
+             "_uniforms(tsl_grid." + pb + ");\n";
+    s += "    } else if (id < tsl_pc.numGrids + tsl_pc.numLights) {\n"
+         "      tsl_grid = tsl_grids[tsl_pc.firstGrid];\n"
+         "      uint li = id - tsl_pc.numGrids;\n"
+         "      TslLight lt = tsl_lights[li];\n"
+         "      tsl_curLight = li;\n"
+         "      tsl_curLightType = lt.shaderType;\n"
+         "      tsl_shaderMat = tsl_params[lt.params];\n";
+    bool first = true;
+    for (size_t i = 0; i < g_.lights.size() && lightsLinked_; ++i) {
+      const std::string& fn = g_.lights[i]->module->shader->glsl;
+      if (!prologues_.count(fn)) continue;
+      s += std::string(first ? "      " : "      else ") +
+           "if (lt.shaderType == " + u32(uint32_t(i)) + ") " + fn + "_uniforms(lt.params);\n";
+      first = false;
+    }
+    s += "    }\n    return;\n  }\n";
+    return s;
+  }
+
   std::string mainFunction() {
     std::string s = "void main() {\n";
+    if (gridWords_ + lightWords_ > 0) s += prologueMain();
     s +=
         "  if (gl_WorkGroupID.x >= tsl_pc.numGrids) return;\n"
         "  tsl_grid = tsl_grids[tsl_pc.firstGrid + gl_WorkGroupID.x];\n"
@@ -2011,6 +2282,11 @@ class Gen {
         "  tsl_rng = tsl_random_seed(tsl_grid.primitive, tsl_k, tsl_pc.frame);\n"
         "  tsl_shaderMat = TSL_MATRIX_IDENTITY;\n"
         "  tsl_curLightType = 0u;\n" +
+        std::string(
+            gridWords_ + lightWords_ > 0
+                ? "  tsl_gu = tsl_pc.uniformBase + gl_WorkGroupID.x * TSL_GRID_UNIFORM_WORDS;\n"
+                  "  tsl_luBase = tsl_pc.uniformBase + tsl_pc.numGrids * TSL_GRID_UNIFORM_WORDS;\n"
+                : "") +
         std::string(lightCache_ ? "  tsl_lcValid = 0u;\n" : "") +
         "  g_P = tsl_rv(TSL_ROW_P);\n"
         "  g_Ng = tsl_rv(TSL_ROW_NG);\n"

@@ -29,6 +29,9 @@ struct GroupInput {
   std::vector<GroupMember*> lights;  // TslLight.shaderType = index
   std::function<uint32_t(const std::string&)> intern;
   GroupQueries* queries = nullptr;  // out (when set): the group's host queries (Queries.h)
+  // The uniform prologue for specialised members (GroupDesc::hoistUniforms); its layout goes
+  // to queries->uniforms.
+  bool hoistUniforms = true;
 };
 
 // Fills valueOffset/words and returns the parameter block size in words.

@@ -145,6 +145,10 @@ std::string link(const GroupDesc& group, const std::function<uint32_t(const std:
   GroupInput in;
   in.intern = intern;
   in.queries = queries;
+  {
+    const char* env = std::getenv("TESSERA_SL_HOIST");
+    in.hoistUniforms = group.hoistUniforms && !(env && std::string(env) == "0");
+  }
   bool ok = true;
   auto make = [&](const CompiledShader* s, const std::string& prefix,
                   const std::optional<InstanceValues>* values) -> GroupMember* {

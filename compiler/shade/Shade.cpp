@@ -342,6 +342,7 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
     lightRefs.push_back(&o.lights[i]);
   }
   // Each shader is its own instance: specialised on the values given to it.
+  group.hoistUniforms = o.hoistUniforms;
   if (group.surface) group.surfaceValues = instanceValues(*main, o.shader.params);
   if (group.displacement) group.displacementValues = instanceValues(*main, o.shader.params);
   if (group.atmosphere) group.atmosphereValues = instanceValues(*main, o.shader.params);
@@ -544,12 +545,13 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
     vk::PipelineDesc desc;
     desc.name = "tessera-shade:" + main->name;
     desc.spirv = std::move(spirv);
-    desc.numBuffers = 8;
+    desc.numBuffers = 9;
     desc.pushConstantBytes = sizeof(abi::TslShadePush);
     auto pipeline = ctx.pipeline(desc);
-    const vk::BufferRange ranges[8] = {bGrids, bPoints,   bParams, bLights,
-                                       bLists, bMatrices, bSpaces, bMessages};
-    auto cmd = ctx.begin();
+    // The uniform prologue's values (shading_abi.h): one region per dispatch below.
+    const uint32_t numLights = uint32_t(lightRecords.size());
+    std::vector<abi::TslShadePush> pushes;
+    uint64_t uniformWords = 0;
     for (uint32_t first = 0; first < numGrids; first += 65535u) {
       abi::TslShadePush push{};
       push.firstGrid = first;
@@ -557,8 +559,26 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
       push.time = o.time;
       push.dtime = o.dtime;
       push.frame = o.frame;
-      cmd->dispatch(*pipeline, ranges, &push, sizeof push, push.numGrids);
+      push.uniformBase = uint32_t(uniformWords);
+      push.numLights = numLights;
+      uniformWords += queries.uniforms.regionWords(push.numGrids, numLights);
+      pushes.push_back(push);
     }
+    vk::Buffer bUniforms =
+        ctx.createBuffer(std::max<size_t>(size_t(uniformWords) * 4, 16), "shade.uniforms");
+    const vk::BufferRange ranges[9] = {bGrids,    bPoints, bParams,   bLights,  bLists,
+                                       bMatrices, bSpaces, bMessages, bUniforms};
+    auto cmd = ctx.begin();
+    if (queries.uniforms.any()) {
+      for (abi::TslShadePush push : pushes) {
+        push.prologue = 1;
+        cmd->dispatch(*pipeline, ranges, &push, sizeof push,
+                      (push.numGrids + numLights + TSL_MAX_GRID_POINTS - 1) / TSL_MAX_GRID_POINTS);
+      }
+      cmd->barrier();
+    }
+    for (const abi::TslShadePush& push : pushes)
+      cmd->dispatch(*pipeline, ranges, &push, sizeof push, push.numGrids);
     ctx.submit(*cmd);
     ctx.download(bPoints, points.data(), points.size() * sizeof(float));
     uint32_t used = 0;

@@ -65,6 +65,8 @@ struct ShadeOptions {
   // width x height frame; textureinfo() looks texture names up in textureDirs, then as given.
   std::vector<ParamValue> attributes, options;
   std::vector<std::string> textureDirs;
+  // The group's uniform prologue (sl::GroupDesc::hoistUniforms); false: computed per point.
+  bool hoistUniforms = true;
 };
 
 struct Output {

@@ -20,5 +20,5 @@ layout(std430, set = 0, binding = 7) buffer TslMessages { uint tsl_messages[]; }
 layout(push_constant) uniform TslShadePush {
   uint firstGrid, numGrids;
   float time, dtime;
-  uint frame, pad0, pad1, pad2;
+  uint frame, prologue, uniformBase, numLights;
 } tsl_pc;

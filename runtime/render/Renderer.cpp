@@ -545,7 +545,7 @@ void Renderer::renderWorld(const state::World& world) {
       vk::PipelineDesc pd;
       pd.name = "shade " + g.surface->name;
       pd.spirv = std::move(spirv);
-      pd.numBuffers = 8;
+      pd.numBuffers = 9;
       pd.pushConstantBytes = sizeof(abi::TslShadePush);
       it = groupPipelines_.emplace(key, ctx_.pipeline(pd)).first;
     }
@@ -612,7 +612,8 @@ void Renderer::renderWorld(const state::World& world) {
   // ---- Batches: dice -> shade -> hide ----
   size_t maxPointBytes = std::min(options_.maxBatchPointBytes, ctx_.maxStorageBufferRange());
   uint32_t maxGrids = std::min<uint32_t>(options_.maxBatchGrids, ctx_.maxWorkGroupCount(0));
-  vk::Buffer pointsBuf, gridBuf, diceBuf;
+  vk::Buffer pointsBuf, gridBuf, diceBuf, uniformsBuf;
+  const uint32_t numLights = uint32_t(fr.lights.size());
   std::vector<abi::TslGrid> batchGrids;
   std::vector<uint32_t> diceWords[geom::kNumFamilies];
   std::vector<std::pair<int, uint32_t>> groupRuns;  // (group, count) in batch order
@@ -682,18 +683,51 @@ void Renderer::renderWorld(const state::World& world) {
       dicer.record(*cl, geom::Family(f), diceBuf, famFirst[f], famCount[f], pointsBuf, primBuf);
     cl->endPass();
     cl->barrier();
-    cl->beginPass("shade");
-    uint32_t first = 0;
-    for (const auto& [gi, count] : groupRuns) {
-      abi::TslShadePush push{};
-      push.firstGrid = first;
-      push.numGrids = count;
-      push.frame = frameNo;
-      vk::BufferRange bufs[8] = {gridBuf,  pointsBuf, paramsBuf, lightsBuf,
-                                 listsBuf, matBuf,    spaceBuf,  msgBuf};
-      cl->dispatch(*groups[size_t(gi)].pipeline, bufs, &push, sizeof(push), count);
-      first += count;
+    // Each run of grids of one group gets its region of the uniform prologue's values.
+    std::vector<abi::TslShadePush> pushes;
+    uint64_t uniformWords = 0;
+    {
+      uint32_t first = 0;
+      for (const auto& [gi, count] : groupRuns) {
+        abi::TslShadePush push{};
+        push.firstGrid = first;
+        push.numGrids = count;
+        push.frame = frameNo;
+        push.uniformBase = uint32_t(uniformWords);
+        push.numLights = numLights;
+        uniformWords += groups[size_t(gi)].queries.uniforms.regionWords(count, numLights);
+        pushes.push_back(push);
+        first += count;
+      }
     }
+    if (uniformWords * 4 > ctx_.maxStorageBufferRange())
+      throw vk::Error("the uniform prologue of a batch needs " + std::to_string(uniformWords * 4) +
+                      " bytes, more than the device's " +
+                      std::to_string(ctx_.maxStorageBufferRange()) + "-byte buffer limit");
+    size_t uniformBytes = std::max<size_t>(size_t(uniformWords) * 4, 16);
+    if (uniformsBuf.size() < uniformBytes)
+      uniformsBuf = ctx_.createBuffer(uniformBytes, "uniforms");
+    const vk::BufferRange bufs[9] = {gridBuf, pointsBuf, paramsBuf, lightsBuf,  listsBuf,
+                                     matBuf,  spaceBuf,  msgBuf,    uniformsBuf};
+    if (uniformWords > 0) {
+      // Uniform expressions once per grid and per light instance (shading_abi.h).
+      cl->beginPass("shade.uniforms");
+      for (size_t r = 0; r < groupRuns.size(); ++r) {
+        const Group& g = groups[size_t(groupRuns[r].first)];
+        if (!g.queries.uniforms.any()) continue;
+        abi::TslShadePush push = pushes[r];
+        push.prologue = 1;
+        cl->dispatch(
+            *g.pipeline, bufs, &push, sizeof(push),
+            (push.numGrids + push.numLights + TSL_MAX_GRID_POINTS - 1) / TSL_MAX_GRID_POINTS);
+      }
+      cl->endPass();
+      cl->barrier();
+    }
+    cl->beginPass("shade");
+    for (size_t r = 0; r < groupRuns.size(); ++r)
+      cl->dispatch(*groups[size_t(groupRuns[r].first)].pipeline, bufs, &pushes[r],
+                   sizeof(pushes[r]), pushes[r].numGrids);
     cl->endPass();
     cl->barrier();
     cl->beginPass("hide");

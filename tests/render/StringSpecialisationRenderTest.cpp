@@ -3,6 +3,7 @@
 // with the value folded), and so do light instances of one light shader.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -159,6 +160,63 @@ TEST_F(StringRender, ParameterBoundPerPointKeepsItsRowNextToAnInlineInstance) {
   EXPECT_LT(r.at(4, 16, 0), r.at(16, 16, 0));
   EXPECT_LT(r.at(16, 16, 0), r.at(28, 16, 0));
   EXPECT_EQ(r.stats.groups, 2u);  // the row-bound instance and the inline one
+}
+
+}  // namespace
+}  // namespace tessera
+
+namespace tessera {
+namespace {
+
+TEST_F(StringRender, UniformPrologueValuesArePerPrimitiveAndPerLightInstance) {
+  // The uniform locals are computed once per grid (the surface) and once per light instance
+  // (the light) by the kernel's prologue: each primitive and each light must see its own.
+  // The second quad is bigger than one grid (ShadingRate 1 on 32 x 32 pixels), so its grids
+  // use slots after the first quad's.
+  writeShader("usurf", R"(surface usurf(float a = 0) {
+    uniform float c = 0.5 * cos(a);
+    color sum = 0;
+    illuminance(P) { sum += Cl; }
+    Ci = color(c, 0, 0) + sum;
+    Oi = 1;
+  })");
+  writeShader("ulight", R"(light ulight(float intensity = 1; float angle = 0) {
+    uniform float k = intensity * cos(angle);
+    illuminate(point "shader" (0, 0, 0)) { Cl = color(0, k, sqrt(k)); }
+  })");
+  Rendered r = render(R"(
+    Format 64 32 1
+    Projection "orthographic"
+    ScreenWindow -2 2 -1 1
+    PixelSamples 2 2
+    PixelFilter "box" 1 1
+    ShadingRate 1
+    WorldBegin
+      LightSource "ulight" 1 "intensity" [0.5] "angle" [0.4]
+      LightSource "ulight" 2 "intensity" [0.25] "angle" [1.2]
+      Translate 0 0 5
+      AttributeBegin
+        Illuminate 2 0
+        Surface "usurf" "a" [0.3]
+        Polygon "P" [-2 -1 0  0 -1 0  0 1 0  -2 1 0]
+      AttributeEnd
+      AttributeBegin
+        Surface "usurf" "a" [1.1]
+        Polygon "P" [0 -1 0  2 -1 0  2 1 0  0 1 0]
+      AttributeEnd
+    WorldEnd)");
+  ASSERT_EQ(r.image.width, 64);
+  const double k1 = 0.5 * std::cos(0.4), k2 = 0.25 * std::cos(1.2);
+  // Left: light 1 only; right: both lights.
+  const double left[3] = {0.5 * std::cos(0.3), k1, std::sqrt(k1)};
+  const double right[3] = {0.5 * std::cos(1.1), k1 + k2, std::sqrt(k1) + std::sqrt(k2)};
+  for (int y = 2; y < 30; y += 3) {
+    for (int x = 2; x < 30; x += 3)
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.at(x, y, c), left[c], 1e-5) << x << "," << y;
+    for (int x = 34; x < 62; x += 3)
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.at(x, y, c), right[c], 1e-5) << x << "," << y;
+  }
+  EXPECT_GT(r.stats.grids, 2u);
 }
 
 }  // namespace

@@ -29,3 +29,12 @@ if(TARGET tessera_vk_testing)
   gtest_discover_tests(tessera_sl_filterstep_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "sl."
                        PROPERTIES ENVIRONMENT "TESSERA_VALIDATION=1")
 endif()
+
+if(TARGET tessera_vk_testing)
+  # Uniform expressions once per grid: the linked GLSL, and values through tessera_shade.
+  add_executable(tessera_sl_uniforms_tests UniformPrologueTest.cpp)
+  target_link_libraries(tessera_sl_uniforms_tests PRIVATE tessera_shade tessera_vk_testing
+                        GTest::gtest_main)
+  gtest_discover_tests(tessera_sl_uniforms_tests DISCOVERY_TIMEOUT 120 TEST_PREFIX "sl."
+                       PROPERTIES ENVIRONMENT "TESSERA_VALIDATION=1")
+endif()

@@ -17,7 +17,18 @@
  *   binding 6  uint spaceOfString[]     string id -> matrix index of the "current -> named
  *                                       space" transform, or TSL_NONE
  *   binding 7  uint messages[]          printf records (see compiler docs), may be tiny
+ *   binding 8  uint uniforms[]          the uniform prologue's values (below), may be tiny
  * Push constants: TslShadePush.
+ *
+ * Uniform prologue (GroupUniforms in tessera/sl/Shader.h: gridWords, lightWords > 0): the
+ * group's uniform expressions (uniform locals and sub-expressions of uniform parameters and
+ * constants) are computed once per grid, and a light's once per light instance, by a dispatch
+ * of the same kernel with pc.prologue = 1 and ceil((pc.numGrids + pc.numLights) / 256)
+ * workgroups: invocation i < numGrids writes grid (firstGrid + i)'s values at
+ * uniforms[pc.uniformBase + i * gridWords], invocation numGrids + l writes light instance l's
+ * at uniforms[pc.uniformBase + numGrids * gridWords + l * lightWords]. After a barrier the
+ * shading dispatch (pc.prologue = 0, same firstGrid, numGrids, uniformBase, numLights) reads
+ * them. pc.numLights: the light instances of lights[] (all of them, used or not).
  *
  * Point block of a grid (floats, at grids[g].dataBase): row r, point k (k = j*nu + i, i along
  * u) is points[dataBase + r*TSL_MAX_GRID_POINTS + k]. A triple occupies 3 consecutive rows.
@@ -150,7 +161,9 @@ struct TslShadePush {
   float time;
   float dtime;
   uint32_t frame;
-  uint32_t pad[3];
+  uint32_t prologue;     // 1: run the uniform prologue (see above), 0: shade
+  uint32_t uniformBase;  // word offset of this dispatch's region of uniforms[]
+  uint32_t numLights;    // light instances in lights[] (the prologue computes each one's)
 };
 
 }  // namespace tessera::abi

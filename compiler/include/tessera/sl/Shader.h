@@ -163,6 +163,11 @@ struct GroupDesc {
   // lights[i] (may be shorter than lights).
   std::optional<InstanceValues> displacementValues, surfaceValues, atmosphereValues;
   std::vector<std::optional<InstanceValues>> lightValues;
+  // Uniform expressions of specialised members (those given values above) are computed once
+  // per grid (a light's: once per light instance) by the kernel's uniform prologue
+  // (GroupUniforms, shading_abi.h). false: every point computes them (A/B, tests);
+  // TESSERA_SL_HOIST=0 in the environment does the same.
+  bool hoistUniforms = true;
 };
 
 // Returns the GLSL source of one compute kernel (local size TSL_MAX_GRID_POINTS, buffers and
@@ -207,9 +212,24 @@ struct HostQuery {
   uint32_t words = 1;               // words of the value after the flag
 };
 
+// The uniform prologue of a linked group (shading_abi.h, "Uniform prologue"): words of
+// binding 8 per grid and per light instance. Both 0: the kernel has no prologue, and binding 8
+// may be any buffer.
+struct GroupUniforms {
+  uint32_t gridWords = 0, lightWords = 0;
+  bool any() const { return gridWords + lightWords > 0; }
+  // Words of one dispatch's region (numGrids grids, numLights light instances).
+  uint64_t regionWords(uint32_t numGrids, uint32_t numLights) const {
+    return uint64_t(numGrids) * gridWords + uint64_t(numLights) * lightWords;
+  }
+};
+
+// What a linked group needs from the host besides its buffers: the answers to its host
+// queries and the size of its uniform prologue's values.
 struct GroupQueries {
   std::vector<HostQuery> queries;
   uint32_t blockWords = 0;  // size of the query block; 0: the group makes no host queries
+  GroupUniforms uniforms;
 };
 
 // linkGroup / linkGroupSpirv that also return the group's host queries.
