@@ -83,10 +83,17 @@ void markSpecialisedParams(const Module& m, std::vector<ParamInfo>& params) {
     }
     for (auto& a : e->args) deps(a.get());
   };
+  // A light's host queries have no per-grid name lookup (the host answers a surface's
+  // parameter names per primitive): their names must fold, so the light types are keyed on them.
+  const bool light = sh->kind == ShaderKind::Light;
   std::function<void(const Expr*)> sinks = [&](const Expr* e) {
     if (!e) return;
     if (isBuiltinCall(e, "concat") || isBuiltinCall(e, "format") || isBuiltinCall(e, "match")) {
       for (auto& a : e->args) deps(a.get());
+    } else if (light && !e->args.empty() &&
+               (isBuiltinCall(e, "attribute") || isBuiltinCall(e, "option") ||
+                isBuiltinCall(e, "textureinfo") || isBuiltinCall(e, "rendererinfo"))) {
+      deps(e->args[0].get());
     } else if (e->kind == ExprKind::Binary && (e->text == "==" || e->text == "!=") &&
                (e->args[0]->type.kind == TypeKind::String ||
                 e->args[1]->type.kind == TypeKind::String)) {

@@ -193,3 +193,44 @@ WorldEnd
 
 }  // namespace
 }  // namespace tessera
+
+namespace tessera {
+namespace {
+
+TEST_F(QueriesRender, ALightsStringParameterNamesTheAttributeItReads) {
+  // The query name is a parameter of the light: the light types are keyed on it (the host has
+  // no per-grid name lookup for lights), so each instance reads its own attribute.
+  std::ofstream(dir_ + "/attrlight.sl") << R"(
+light attrlight(string which = "user:none") {
+  float g = 0.125;
+  attribute(which, g);
+  Cl = color(g, g, g);
+}
+)";
+  std::ofstream(dir_ + "/ambientonly.sl") << "surface ambientonly() { Ci = ambient(); Oi = 1; }\n";
+  Rendered r = render(R"(Format 16 16 1
+Projection "orthographic"
+ScreenWindow -1 1 -1 1
+PixelSamples 2 2
+PixelFilter "box" 1 1
+WorldBegin
+LightSource "attrlight" 1 "string which" ["user:gain"]
+LightSource "attrlight" 2 "string which" ["user:boost"]
+LightSource "attrlight" 3
+Attribute "user" "float gain" [0.5] "float boost" [0.25]
+Surface "ambientonly"
+Translate 0 0 5
+Polygon "P" [-1 -1 0  1 -1 0  1 1 0  -1 1 0]
+WorldEnd
+)",
+                      dir_);
+  for (const std::string& m : r.messages) ADD_FAILURE() << m;
+  ASSERT_EQ(r.image.width, 16);
+  // 0.5 + 0.25 + 0.125 (the third light's attribute is missing: its default).
+  for (int y = 0; y < 16; y += 3)
+    for (int x = 0; x < 16; x += 3)
+      for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(r.at(x, y, c), 0.875f) << x << "," << y;
+}
+
+}  // namespace
+}  // namespace tessera
