@@ -232,5 +232,53 @@ WorldEnd
       for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(r.at(x, y, c), 0.875f) << x << "," << y;
 }
 
+TEST_F(QueriesRender, GeometricUserAttributesComeBackInCurrentSpace) {
+  // Given where the Attribute call's current transform is Translate 1 2 5, Scale 2 2 2 (the
+  // camera is the identity): point (0, 0, 1) -> (1, 2, 7), vector (0, 0, 1) -> (0, 0, 2),
+  // normal (0, 0, 1) -> (0, 0, 0.5). The shader outputs them scaled into [0, 1].
+  std::ofstream(dir_ + "/geomattr.sl") << R"(
+surface geomattr(float which = 0) {
+  point p = 0; vector v = 0; normal n = 0;
+  attribute("user:p", p);
+  attribute("user:v", v);
+  attribute("user:n", n);
+  Oi = 1;
+  if (which == 0) Ci = color(xcomp(p), ycomp(p), zcomp(p)) / 10;
+  else if (which == 1) Ci = color(xcomp(v), ycomp(v), zcomp(v)) / 10;
+  else Ci = color(xcomp(n), ycomp(n), zcomp(n)) / 10;
+}
+)";
+  std::string rib = R"(Format 48 16 1
+Projection "orthographic"
+ScreenWindow -3 3 -1 1
+PixelSamples 1 1
+PixelFilter "box" 1 1
+WorldBegin
+AttributeBegin
+  Translate 1 2 5
+  Scale 2 2 2
+  Attribute "user" "point p" [0 0 1] "vector v" [0 0 1] "normal n" [0 0 1]
+AttributeBegin
+  Identity
+  Translate 0 0 5
+  Surface "geomattr" "which" [0]
+  Polygon "P" [-3 -1 0  -1 -1 0  -1 1 0  -3 1 0]
+  Surface "geomattr" "which" [1]
+  Polygon "P" [-1 -1 0  1 -1 0  1 1 0  -1 1 0]
+  Surface "geomattr" "which" [2]
+  Polygon "P" [1 -1 0  3 -1 0  3 1 0  1 1 0]
+AttributeEnd
+AttributeEnd
+WorldEnd
+)";
+  Rendered r = render(rib, dir_);
+  for (const std::string& m : r.messages) ADD_FAILURE() << m;
+  ASSERT_EQ(r.image.width, 48);
+  const float want[3][3] = {{0.1f, 0.2f, 0.7f}, {0, 0, 0.2f}, {0, 0, 0.05f}};
+  for (int q = 0; q < 3; ++q)
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(r.at(8 + 16 * q, 8, c), want[q][c], 1e-6) << q << "," << c;
+}
+
 }  // namespace
 }  // namespace tessera
