@@ -69,6 +69,17 @@ int main(int argc, char** argv) {
       "device: %s; median of %d runs; GLSL->SPIR-V without the SPIR-V cache, pipelines "
       "with a cold VkPipelineCache\n",
       ctx->deviceName().c_str(), runs);
+  {
+    // glslang builds its built-in symbol tables once per process: measured on its own, so the
+    // first shader of the list is not charged for it.
+    tessera::spirv::GlslOptions go;
+    go.useCache = false;
+    go.optimize = false;
+    auto t0 = Clock::now();
+    tessera::spirv::compileCompute("#version 450\nlayout(local_size_x = 1) in;\nvoid main() {}\n",
+                                   go);
+    std::printf("glslang start-up (once per process): %.1f ms\n", msSince(t0));
+  }
   std::printf("%-22s %10s %12s %12s %12s %12s\n", "shader", "SL->GLSL", "GLSL->SPIR-V",
               "SL->SPIR-V", "pipeline", "1st dispatch");
   int failures = 0;
@@ -91,6 +102,7 @@ int main(int argc, char** argv) {
       tessera::spirv::GlslOptions go;
       go.name = f.filename().string();
       go.useCache = false;
+      go.optimize = o.optimizeSpirv;  // off: what tslc and the renderer run (no spirv-opt)
       t0 = Clock::now();
       tessera::spirv::GlslResult g = tessera::spirv::compileCompute(s->glslModule, go);
       glslang.push_back(msSince(t0));

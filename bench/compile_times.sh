@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Compile times of the seed shaders (issue 3): for every .sl in ../shared/seed/shaders/fixed/
-# (skipped cleanly when absent), SL -> SPIR-V (SL -> GLSL in the compiler, then glslang without
+# (skipped cleanly when absent), SL -> SPIR-V (SL -> GLSL in the compiler, then glslang, without
+# spirv-opt as tslc and the renderer compile by default, and without
 # the SPIR-V cache) and, separately, the creation of a Vulkan compute pipeline from the
 # standalone SPIR-V on a cold VkPipelineCache (lavapipe here). Median of 3 runs each.
 # Target: uberlight.sl from source to SPIR-V in under 200 ms (printed on its line).
