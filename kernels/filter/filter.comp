@@ -1,11 +1,11 @@
 #version 450
-// resolve() step 4: the pixel filter. One invocation per output pixel of a band: the
+// resolve() last step: the pixel filter. One invocation per 2 x 2 output pixels of a band: the
 // weighted average of the samples of the neighbouring pixels within the filter's support
 // (|dx| <= xwidth/2, |dy| <= ywidth/2 from the pixel centre), normalised by the sum of the
 // weights; premultiplied RGBA. Depth is the nearest sample inside the pixel itself
 // (a "min" depth filter: filtering depth across an edge would invent depths).
 // Defines from the host: FILTER (0 box, 1 triangle, 2 catmull-rom, 3 gaussian, 4 sinc,
-// 5 disk, 6 mitchell), XS and YS (PixelSamples, optional), and the sample-position code of hide/common.glsl.
+// 5 disk, 6 mitchell), XS and YS (PixelSamples).
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "hide/common.glsl"
 
@@ -71,62 +71,88 @@ float filterWeight(float x, float y) {
 #endif
 }
 
+// One invocation filters a block of 2 x 2 output pixels: each sample of the block's footprint
+// is loaded and placed (jitter hash) once and weighted for the four outputs, instead of once
+// per output pixel (loads were half the pass on lavapipe).
+const uint BX = 2u, BY = 2u;
+
 void main() {
+  uint blocksX = (pc.outW + BX - 1u) / BX;
   uint gid = hideGroupIndex() * 64u + gl_LocalInvocationID.x;
-  if (gid >= pc.outRows * pc.outW) return;
-  uint ox = gid % pc.outW, oy = pc.outRow0 + gid / pc.outW;
-  // Region column/row of this pixel: the region starts mx/my pixels before the crop window.
-  int col = int(ox + pc.mx), row = int(oy + pc.my);
-#ifdef XS
-  // PixelSamples compiled in: the strata divisions of the sample positions become constant
-  // (bit-identical to the sample pass) and the strata loops have constant bounds.
+  if (gid >= blocksX * ((pc.outRows + BY - 1u) / BY)) return;
+  uint ox0 = (gid % blocksX) * BX, oy0 = pc.outRow0 + (gid / blocksX) * BY;
+  // Region column/row of the block's first pixel: the region starts mx/my pixels before the
+  // crop window. Samples held: region rows [sampleRow0, sampleRow1).
+  int col0 = int(ox0 + pc.mx), row0 = int(oy0 + pc.my);
+  uint sampleRow1 = pc.sampleRow0 + pc.outRows + 2u * pc.my;
   const uint xs = XS, ys = YS, spp = XS * YS;
-#else
-  uint xs = pc.xs, ys = pc.ys, spp = xs * ys;
-#endif
   bool jitter = pc.jitter != 0u;
-  uint o = oy * pc.outW + ox;
-  // No hit and no transparent candidate in the footprint: the pixel is empty without
-  // reading its samples.
+  bool outValid[4];
+  for (uint k = 0u; k < 4u; ++k)
+    outValid[k] = ox0 + (k & 1u) < pc.outW && oy0 + (k >> 1u) < pc.outRow0 + pc.outRows;
+  // Footprint of the block: region columns [col0 - mx, col0 + 1 + mx], rows likewise, cut to
+  // the region and to the band's sample rows (only an output outside the image reaches out).
+  int qx0 = col0 - int(pc.mx), qx1 = min(col0 + 1 + int(pc.mx), int(pc.rw) - 1);
+  int qy0 = row0 - int(pc.my), qy1 = min(row0 + 1 + int(pc.my), int(sampleRow1) - 1);
+  // No hit and no transparent candidate in the footprint: the pixels are empty without
+  // reading their samples.
   uint candidates = 0u;
-  for (int dy = -int(pc.my); dy <= int(pc.my); ++dy) {
-    uint first = uint(row + dy) * pc.rw + uint(col) - pc.mx;
-    for (uint dx = 0u; dx <= 2u * pc.mx; ++dx) candidates |= pixelFlags[first + dx];
+  for (int qy = qy0; qy <= qy1; ++qy)
+    for (int qx = qx0; qx <= qx1; ++qx) candidates |= pixelFlags[uint(qy) * pc.rw + uint(qx)];
+  vec4 sum[4];
+  float wsum[4];
+  for (uint k = 0u; k < 4u; ++k) {
+    sum[k] = vec4(0.0);
+    wsum[k] = 0.0;
   }
-  if (candidates == 0u) {
-    outColor[o] = vec4(0.0);
-    outDepth[o] = uintBitsToFloat(0x7F800000u);
-    return;
-  }
-  vec4 sum = vec4(0.0);
-  float wsum = 0.0;
-  float hx = 0.5 * pc.xwidth, hy = 0.5 * pc.ywidth;
-  for (int dy = -int(pc.my); dy <= int(pc.my); ++dy) {
-    // Strata rows of pixel row + dy that reach the support (same for every pixel: uniform).
-    float lo = (0.5 - float(dy) - hy) * float(ys), hi = (0.5 - float(dy) + hy) * float(ys);
-    int sy0 = max(0, int(floor(lo))), sy1 = min(int(ys) - 1, int(floor(hi)));
-    for (int dx = -int(pc.mx); dx <= int(pc.mx); ++dx) {
-      float lox = (0.5 - float(dx) - hx) * float(xs), hix = (0.5 - float(dx) + hx) * float(xs);
-      int sx0 = max(0, int(floor(lox))), sx1 = min(int(xs) - 1, int(floor(hix)));
-      int qx = col + dx, qy = row + dy;
-      uint ph = hidePixelHash(pc.rx0 + qx, pc.ry0 + qy, pc.seed);
-      uint base = ((uint(qy) - pc.sampleRow0) * pc.rw + uint(qx)) * spp;
-      vec2 rel = vec2(dx, dy) - 0.5;  // pixel corner relative to the output pixel's centre
-      for (int sy = sy0; sy <= sy1; ++sy)
-        for (int sx = sx0; sx <= sx1; ++sx) {
-          uint s = uint(sy) * xs + uint(sx);
-          vec2 d = rel + hideSampleOffset(ph, s, uint(sx), uint(sy), xs, ys, jitter);
-          if (abs(d.x) > hx || abs(d.y) > hy) continue;
-          float w = filterWeight(d.x, d.y);
-          sum += w * sampleColor[base + s];
-          wsum += w;
-        }
+  if (candidates != 0u) {
+    float hx = 0.5 * pc.xwidth, hy = 0.5 * pc.ywidth;
+    for (int qy = qy0; qy <= qy1; ++qy) {
+      // Strata rows of pixel row qy that reach the support of either output row (the same for
+      // every block: uniform).
+      float dy = float(qy - row0);
+      int sy0 = max(0, int(floor((0.5 - dy - hy) * float(ys))));
+      int sy1 = min(int(ys) - 1, int(floor((1.5 - dy + hy) * float(ys))));
+      for (int qx = qx0; qx <= qx1; ++qx) {
+        float dx = float(qx - col0);
+        int sx0 = max(0, int(floor((0.5 - dx - hx) * float(xs))));
+        int sx1 = min(int(xs) - 1, int(floor((1.5 - dx + hx) * float(xs))));
+        uint ph = hidePixelHash(pc.rx0 + qx, pc.ry0 + qy, pc.seed);
+        uint base = ((uint(qy) - pc.sampleRow0) * pc.rw + uint(qx)) * spp;
+        // Pixel corner relative to the centre of the block's first output pixel.
+        vec2 rel = vec2(dx, dy) - 0.5;
+        for (int sy = sy0; sy <= sy1; ++sy)
+          for (int sx = sx0; sx <= sx1; ++sx) {
+            uint s = uint(sy) * xs + uint(sx);
+            vec2 d = rel + hideSampleOffset(ph, s, uint(sx), uint(sy), xs, ys, jitter);
+            bool inX0 = abs(d.x) <= hx, inX1 = abs(d.x - 1.0) <= hx;
+            bool inY0 = abs(d.y) <= hy, inY1 = abs(d.y - 1.0) <= hy;
+            if (!((inX0 || inX1) && (inY0 || inY1))) continue;
+            vec4 c = sampleColor[base + s];
+            for (uint k = 0u; k < 4u; ++k) {
+              vec2 dk = d - vec2(k & 1u, k >> 1u);
+              if (((k & 1u) == 0u ? inX0 : inX1) && ((k >> 1u) == 0u ? inY0 : inY1)) {
+                float w = filterWeight(dk.x, dk.y);
+                sum[k] += w * c;
+                wsum[k] += w;
+              }
+            }
+          }
+      }
     }
   }
-  // Depth: the nearest sample of the pixel itself.
-  float depth = uintBitsToFloat(0x7F800000u);
-  uint own = ((uint(row) - pc.sampleRow0) * pc.rw + uint(col)) * spp;
-  for (uint s = 0u; s < spp; ++s) depth = min(depth, hideDepthFromKey(uint(keys[own + s] >> 32)));
-  outColor[o] = wsum != 0.0 ? sum / wsum : vec4(0.0);
-  outDepth[o] = depth;
+  for (uint k = 0u; k < 4u; ++k) {
+    if (!outValid[k]) continue;
+    uint ox = ox0 + (k & 1u), oy = oy0 + (k >> 1u);
+    // Depth: the nearest sample of the pixel itself.
+    float depth = uintBitsToFloat(0x7F800000u);
+    if (candidates != 0u) {
+      uint own = ((uint(row0) + (k >> 1u) - pc.sampleRow0) * pc.rw + uint(col0) + (k & 1u)) * spp;
+      for (uint s = 0u; s < spp; ++s)
+        depth = min(depth, hideDepthFromKey(uint(keys[own + s] >> 32)));
+    }
+    uint o = oy * pc.outW + ox;
+    outColor[o] = wsum[k] != 0.0 ? sum[k] / wsum[k] : vec4(0.0);
+    outDepth[o] = depth;
+  }
 }

@@ -84,11 +84,11 @@ void main() {
       vec4 wts;
       uint triangle;
       if (!hideCoverTriangle(m, p, wts, triangle)) continue;
-      ++hits;
       float z = dot(wts, m.z);
-      if (z >= pc.nearClip && z <= pc.farClip)
-        atomicMin(keys[((y - pc.row0) * pc.rw + x) * SPP + s],
-                  (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle));
+      if (!(z >= pc.nearClip && z <= pc.farClip)) continue;
+      ++hits;
+      atomicMin(keys[((y - pc.row0) * pc.rw + x) * SPP + s],
+                (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle));
     }
   }
   if (hits != 0u) atomicAdd(sharedHits, hits);

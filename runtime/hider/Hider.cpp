@@ -360,7 +360,7 @@ class HiderImpl final : public Hider {
                     opt_.jitter ? 1u : 0u};
       vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, pixelFlags};
       dispatch2D(*cmd, *filter_, fb, &fp, sizeof(fp),
-                 ceilDiv(uint64_t(b.out1 - b.out0) * image.width, 64));
+                 ceilDiv(uint64_t(ceilDiv(b.out1 - b.out0, 2)) * ceilDiv(image.width, 2), 64));
       cmd->endPass();
       cmd->barrier();
       if (opt_.progress) {  // one submission per band, so progress follows the GPU

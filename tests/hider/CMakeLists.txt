@@ -1,7 +1,7 @@
 # Hider tests on lavapipe with validation: synthetic shaded grids written straight into the
 # shading ABI's buffers, so the hider is tested without the renderer or the compiler.
 include(GoogleTest)
-add_executable(tessera_hider_tests HiderTest.cpp SyntheticGrids.cpp)
+add_executable(tessera_hider_tests HiderTest.cpp OpaqueRasterTest.cpp SyntheticGrids.cpp)
 target_link_libraries(tessera_hider_tests PRIVATE tessera_hider tessera_vk_testing tessera_kernels
                                                   GTest::gtest_main)
 gtest_discover_tests(tessera_hider_tests DISCOVERY_TIMEOUT 60
