@@ -6,8 +6,12 @@
 // interpolation as the layered compositor (micropolygon.glsl), and keeps the nearest hit per
 // sample with a 64-bit atomicMin of (depth key << 32 | micropolygon name << 1 | triangle)
 // (common.glsl).
-// resolve.comp then interpolates Ci for the winners. No per-pixel candidate lists: the cost
-// is one set-up per micropolygon plus a few edge tests per covered stratum.
+// The first micropolygon to hit a sample (atomicMin returned "empty") writes its colour
+// (Gouraud over the covering triangle) and flags the pixel for the filter; any later hit
+// marks the pixel contested and appends it once to a list, and resolve.comp recomputes
+// the contested pixels' colours from the final keys. So with no overdraw (closed opaque
+// surfaces after culling) no sample is visited twice. No per-pixel candidate lists: the
+// cost is one set-up per micropolygon plus a few edge tests per covered stratum.
 // Defines from the host: XS, YS (PixelSamples), SPP = XS * YS.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
@@ -21,6 +25,11 @@ layout(std430, binding = 3) readonly buffer GridInfo { uvec4 gridInfo[]; };
 layout(std430, binding = 4) readonly buffer Rects { uvec2 rects[]; };
 layout(std430, binding = 5) buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
+layout(std430, binding = 7) writeonly buffer SampleColor { vec4 sampleColor[]; };
+layout(std430, binding = 8) writeonly buffer PixelFlags { uint pixelFlags[]; };  // region
+layout(std430, binding = 9) buffer Contested { uint contested[]; };  // band pixels
+// [0] = number of contested pixels, [1..3] resolve.comp's dispatch, [4..] band pixels.
+layout(std430, binding = 10) buffer ContestList { uint contestList[]; };
 
 #include "hide/micropolygon.glsl"
 
@@ -63,6 +72,12 @@ void main() {
     vec2 p00 = verts0[v00].xy, p10 = verts0[v00 + 1u].xy;
     vec2 p01 = verts0[v00 + nu].xy, p11 = verts0[v00 + nu + 1u].xy;
     vec2 lo = min(min(p00, p10), min(p01, p11)), hi = max(max(p00, p10), max(p01, p11));
+    vec4 a00 = verts0[v00], a10 = verts0[v00 + 1u], a01 = verts0[v00 + nu],
+         a11 = verts0[v00 + nu + 1u];
+    vec4 b00 = verts1[v00], b10 = verts1[v00 + 1u], b01 = verts1[v00 + nu],
+         b11 = verts1[v00 + nu + 1u];
+    vec3 c00 = vec3(a00.w, b00.xy), c10 = vec3(a10.w, b10.xy);
+    vec3 c01 = vec3(a01.w, b01.xy), c11 = vec3(a11.w, b11.xy);
     bool jitter = pc.jitter != 0u;
     ivec2 gx = strataRange(lo.x, hi.x, pc.rx0, x0, x1, XS);
     ivec2 gy = strataRange(lo.y, hi.y, pc.ry0, y0, y1, YS);
@@ -87,8 +102,16 @@ void main() {
       float z = dot(wts, m.z);
       if (!(z >= pc.nearClip && z <= pc.farClip)) continue;
       ++hits;
-      atomicMin(keys[((y - pc.row0) * pc.rw + x) * SPP + s],
-                (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle));
+      uint pixInBand = (y - pc.row0) * pc.rw + x;
+      uint64_t previous = atomicMin(keys[pixInBand * SPP + s],
+                                    (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle));
+      if (previous == ~uint64_t(0)) {
+        sampleColor[pixInBand * SPP + s] =
+            vec4(wts.x * c00 + wts.y * c10 + wts.z * c01 + wts.w * c11, 1.0);
+        pixelFlags[y * pc.rw + x] = 1u;
+      } else if (atomicOr(contested[pixInBand], 1u) == 0u) {
+        contestList[4u + atomicAdd(contestList[0], 1u)] = pixInBand;
+      }
     }
   }
   if (hits != 0u) atomicAdd(sharedHits, hits);

@@ -1,10 +1,10 @@
 #version 450
-// resolve() step 4: one invocation per sample of a band (consecutive lanes, consecutive
-// samples: per-pixel invocations made lavapipe scatter the writes and ran 2x slower).
-// Decodes the opaque winner of the sample (raster.comp's depth key: micropolygon and triangle) and interpolates Ci over that
-// triangle at the sample (Gouraud): premultiplied RGBA with alpha 1, or 0 where nothing
-// opaque was hit. Also flags the pixels the filter must read: an opaque hit, or transparent
-// candidates (sample.comp composites those next).
+// resolve() step 4: the contested pixels of a band (raster.comp: pixels where a sample was
+// hit by more than one opaque micropolygon, so the colour the first one wrote may be stale).
+// One invocation per sample of a listed pixel: decodes the sample's final winner (depth key:
+// micropolygon and triangle) and interpolates Ci over that triangle at the sample (Gouraud):
+// premultiplied RGBA with alpha 1, or 0 where nothing opaque was hit. Dispatched indirectly
+// (resolve_args.comp); invocations loop when the list is longer than one dispatch.
 // Defines from the host: XS, YS (PixelSamples), SPP = XS * YS.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "hide/common.glsl"
@@ -12,13 +12,10 @@
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Verts0 { vec4 verts0[]; };
 layout(std430, binding = 1) readonly buffer Verts1 { vec4 verts1[]; };
-layout(std430, binding = 2) readonly buffer Verts2 { float verts2[]; };
-layout(std430, binding = 3) readonly buffer GridInfo { uvec4 gridInfo[]; };
-layout(std430, binding = 4) readonly buffer Offsets { uint offsets[]; };
-layout(std430, binding = 5) readonly buffer Keys { uint64_t keys[]; };
-layout(std430, binding = 6) writeonly buffer SampleColor { vec4 sampleColor[]; };
-layout(std430, binding = 7) writeonly buffer PixelFlags { uint pixelFlags[]; };
-
+layout(std430, binding = 2) readonly buffer GridInfo { uvec4 gridInfo[]; };
+layout(std430, binding = 3) readonly buffer ContestList { uint contestList[]; };
+layout(std430, binding = 4) readonly buffer Keys { uint64_t keys[]; };
+layout(std430, binding = 5) writeonly buffer SampleColor { vec4 sampleColor[]; };
 
 layout(push_constant) uniform Push {
   int rx0, ry0;
@@ -27,23 +24,19 @@ layout(push_constant) uniform Push {
   uint seed, jitter, pad;
 } pc;
 
-void main() {
-  uint gid = hideGroupIndex() * 64u + gl_LocalInvocationID.x;
-  if (gid >= pc.rows * pc.rw * SPP) return;
-  uint pixInBand = gid / SPP, s = gid % SPP;
-  uint row = pc.row0 + pixInBand / pc.rw, col = pixInBand % pc.rw;
-  uint pix = row * pc.rw + col;
+void resolveSample(uint item) {
+  uint pixInBand = contestList[4u + item / SPP], s = item % SPP;
+  uint gid = pixInBand * SPP + s;
   uint64_t key = keys[gid];
   vec4 colour = vec4(0.0);
-  bool hit = uint(key >> 32) != HIDE_KEY_EMPTY;
-  if (hit) {
+  if (uint(key >> 32) != HIDE_KEY_EMPTY) {
     // The winner's triangle (a, b, c) is known: barycentric weights of its corners.
     uint id = uint(key) >> 1;
     bool triangleB = (uint(key) & 1u) != 0u;
     uint nu = gridInfo[id >> 8].x;
     uint va = id, vb = triangleB ? id + nu + 1u : id + 1u, vc = triangleB ? id + nu : id + nu + 1u;
     vec4 a0 = verts0[va], b0 = verts0[vb], c0 = verts0[vc];
-    ivec2 px = ivec2(pc.rx0 + int(col), pc.ry0 + int(row));
+    ivec2 px = ivec2(pc.rx0 + int(pixInBand % pc.rw), pc.ry0 + int(pc.row0 + pixInBand / pc.rw));
     vec2 p = hideSamplePositionFromHash(px.x, px.y, hidePixelHash(px.x, px.y, pc.seed), s,
                                         s % XS, s / XS, XS, YS, pc.jitter != 0u);
     float la = hideEdgeRaw(b0.xy, c0.xy, p), lb = hideEdgeRaw(c0.xy, a0.xy, p);
@@ -54,6 +47,11 @@ void main() {
     colour = vec4(l.x * ca + l.y * cb + l.z * cc, 1.0);
   }
   sampleColor[gid] = colour;
-  // Flags are cleared before this pass; every write stores 1, so the order does not matter.
-  if (hit || (s == 0u && offsets[pix + 1u] != offsets[pix])) pixelFlags[pix] = 1u;
+}
+
+void main() {
+  uint items = contestList[0] * SPP;
+  for (uint item = hideGroupIndex() * 64u + gl_LocalInvocationID.x; item < items;
+       item += gl_NumWorkGroups.x * gl_NumWorkGroups.y * 64u)
+    resolveSample(item);
 }

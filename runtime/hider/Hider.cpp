@@ -115,8 +115,9 @@ class HiderImpl final : public Hider {
     const std::string strata = "#define XS " + std::to_string(opt_.xsamples) + "u\n#define YS " +
                                std::to_string(opt_.ysamples) + "u\n#define SPP " +
                                std::to_string(spp) + "u\n";
-    raster_ = kernel(ctx_, "hide/raster.comp", strata, 7, sizeof(RasterPush));
-    resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 8, sizeof(ResolvePush));
+    raster_ = kernel(ctx_, "hide/raster.comp", strata, 11, sizeof(RasterPush));
+    resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 6, sizeof(ResolvePush));
+    resolveArgs_ = kernel(ctx_, "hide/resolve_args.comp", "", 1, sizeof(ScanPush));
     filter_ = kernel(ctx_, "filter/filter.comp",
                      "#define FILTER " + std::to_string(filterId_) + "\n#define XS " +
                          std::to_string(opt_.xsamples) + "u\n#define YS " +
@@ -269,6 +270,9 @@ class HiderImpl final : public Hider {
     vk::Buffer sampleColor = ctx_.createBuffer(maxBandSamples * 16, "hider.sampleColor");
     vk::Buffer sampleKeys = ctx_.createBuffer(maxBandSamples * 8, "hider.sampleKeys");
     vk::Buffer pixelFlags = ctx_.createBuffer(regionPixels * 4, "hider.pixelFlags");
+    const uint64_t maxBandPixels = maxBandSamples / spp;
+    vk::Buffer contested = ctx_.createBuffer(maxBandPixels * 4, "hider.contested");
+    vk::Buffer contestList = ctx_.createBuffer((maxBandPixels + 4) * 4, "hider.contestList");
     vk::Buffer outColor = ctx_.createBuffer(pixels * 16, "hider.outColor");
     vk::Buffer outDepth = ctx_.createBuffer(pixels * 4, "hider.outDepth");
 
@@ -292,8 +296,13 @@ class HiderImpl final : public Hider {
       if (lists && !scatterOnce) scatter(row0, row1, entryBase);
       const uint64_t bandPixels = uint64_t(row1 - row0) * rw;
       stats_.samples += bandPixels * spp;
+      cmd->beginPass("hide.clear");
       cmd->fill(sampleKeys, 0, bandPixels * spp * 8, 0xFFFFFFFFu);
+      cmd->fill(sampleColor, 0, bandPixels * spp * 16, 0);
       cmd->fill(pixelFlags, size_t(row0) * rw * 4, bandPixels * 4, 0);
+      cmd->fill(contested, 0, bandPixels * 4, 0);
+      cmd->fill(contestList, 0, 16, 0);
+      cmd->endPass();
       cmd->barrier();
       cmd->beginPass("hide.raster");
       RasterPush rsp{regionX0_,
@@ -307,17 +316,23 @@ class HiderImpl final : public Hider {
                      opt_.camera.nearClip,
                      opt_.camera.farClip,
                      {0, 0}};
-      vk::BufferRange rsb[] = {verts_[0], verts_[1],  verts_[2], gridInfo_,
-                               rects,     sampleKeys, statsBuf};
+      vk::BufferRange rsb[] = {verts_[0],  verts_[1],  verts_[2],  gridInfo_,
+                               rects,      sampleKeys, statsBuf,   sampleColor,
+                               pixelFlags, contested,  contestList};
       dispatch2D(*cmd, *raster_, rsb, &rsp, sizeof(rsp), slots_);
       cmd->endPass();
       cmd->barrier();
+      // Pixels where opaque micropolygons overlap get their colours from the final keys.
       cmd->beginPass("hide.resolve");
+      ScanPush ap{spp, {0, 0, 0}};
+      vk::BufferRange ab[] = {contestList};
+      cmd->dispatch(*resolveArgs_, ab, &ap, sizeof(ap), 1);
+      cmd->barrier();
       ResolvePush rvp{regionX0_, regionY0_, rw, row0, row1 - row0, opt_.seed, opt_.jitter ? 1u : 0u,
                       0};
-      vk::BufferRange rvb[] = {verts_[0], verts_[1],  verts_[2],   gridInfo_,
-                               offsets,   sampleKeys, sampleColor, pixelFlags};
-      dispatch2D(*cmd, *resolve_, rvb, &rvp, sizeof(rvp), ceilDiv(bandPixels * spp, 64));
+      vk::BufferRange rvb[] = {verts_[0],   verts_[1],  gridInfo_,
+                               contestList, sampleKeys, sampleColor};
+      cmd->dispatchIndirect(*resolve_, rvb, &rvp, sizeof(rvp), contestList, 4);
       cmd->endPass();
       cmd->barrier();
       if (lists) {
@@ -337,7 +352,7 @@ class HiderImpl final : public Hider {
                        opt_.jitter ? 1u : 0u,
                        0u};
         vk::BufferRange smb[] = {verts_[0], verts_[1],   verts_[2],  gridInfo_, offsets,
-                                 entries,   sampleColor, sampleKeys, statsBuf};
+                                 entries,   sampleColor, sampleKeys, statsBuf,  pixelFlags};
         dispatch2D(*cmd, sampleKernel(), smb, &smp, sizeof(smp), ceilDiv(bandPixels * spp, 64));
         cmd->endPass();
         cmd->barrier();
@@ -449,12 +464,13 @@ class HiderImpl final : public Hider {
   size_t maxBinding_ = 0;
   uint32_t maxSlots_ = 0;
   const vk::Pipeline& sampleKernel() {
-    if (!sample_) sample_ = kernel(ctx_, "hide/sample.comp", sampleDefines_, 9, sizeof(SamplePush));
+    if (!sample_)
+      sample_ = kernel(ctx_, "hide/sample.comp", sampleDefines_, 10, sizeof(SamplePush));
     return *sample_;
   }
   std::string sampleDefines_;
   std::shared_ptr<vk::Pipeline> project_, setup_, scan_, scanAdd_, rowOffsets_, scatter_, sample_,
-      raster_, resolve_, filter_;
+      raster_, resolve_, resolveArgs_, filter_;
   vk::Buffer verts_[3], gridInfo_;
   std::vector<vk::Buffer> retired_;
   uint32_t slots_ = 0, capacity_ = 0;
