@@ -7,14 +7,16 @@
 // sample with a 64-bit atomicMin of (depth key << 32 | micropolygon name << 1 | triangle)
 // (common.glsl).
 // The first micropolygon to hit a sample (atomicMin returned "empty") writes its colour
-// (Gouraud over the covering triangle) and flags the pixel for the filter; any later hit
-// marks the pixel contested and appends it once to a list, and resolve.comp recomputes
-// the contested pixels' colours from the final keys. So with no overdraw (closed opaque
-// surfaces after culling) no sample is visited twice. No per-pixel candidate lists: the
+// (Gouraud over the covering triangle) and flags the pixel for the filter; a later hit that
+// wins (replaces a nearer key) marks the sample contested (a bit per sample, words of 32)
+// and appends its word once to a list, and resolve.comp recomputes the contested samples'
+// colours from the final keys. A later hit that loses changes nothing. So with no overdraw
+// (closed opaque surfaces after culling) no sample is visited twice. No per-pixel candidate lists: the
 // cost is one set-up per micropolygon plus a few edge tests per covered stratum.
 // Defines from the host: XS, YS (PixelSamples), SPP = XS * YS.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "hide/common.glsl"
 
 layout(local_size_x = 256) in;
@@ -27,9 +29,14 @@ layout(std430, binding = 5) buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
 layout(std430, binding = 7) writeonly buffer SampleColor { vec4 sampleColor[]; };
 layout(std430, binding = 8) writeonly buffer PixelFlags { uint pixelFlags[]; };  // region
-layout(std430, binding = 9) buffer Contested { uint contested[]; };  // band pixels
-// [0] = number of contested pixels, [1..3] resolve.comp's dispatch, [4..] band pixels.
+// Contested sample bits: word pixInBand * MASK_WORDS + s / 32, bit s % 32.
+layout(std430, binding = 9) buffer Contested { uint contested[]; };
+// [0] = number of listed words, [1..3] resolve.comp's dispatch, [4..] the words' indices.
 layout(std430, binding = 10) buffer ContestList { uint contestList[]; };
+// band_bin.comp: the slots touching each band (workgroup g runs slot bandSlots[band *
+// numSlots + g]), and their count per band.
+layout(std430, binding = 11) readonly buffer BandSlots { uint bandSlots[]; };
+layout(std430, binding = 12) readonly buffer BandInfo { uvec4 bandInfo[]; };
 
 #include "hide/micropolygon.glsl"
 
@@ -39,10 +46,8 @@ layout(push_constant) uniform Push {
   uint row0, row1;  // band: region rows [row0, row1)
   uint numSlots, seed, jitter;
   float nearClip, farClip;
-  uint pad0, pad1;
+  uint band, binned;  // binned = 0: workgroup g runs slot g (no band lists)
 } pc;
-
-shared uint sharedHits;
 
 // Strata [s0, s1] of one axis (region-relative, n per pixel) that the bound [lo, hi] can
 // reach, clamped to the pixels [q0, q1]. Widened by a margin that covers the rounding of the
@@ -56,10 +61,10 @@ ivec2 strataRange(float lo, float hi, int origin, uint q0, uint q1, uint n) {
 }
 
 void main() {
-  uint slot = hideGroupIndex();
+  uint group = hideGroupIndex(), slot = group;
+  if (pc.binned != 0u)
+    slot = group < bandInfo[pc.band].x ? bandSlots[pc.band * pc.numSlots + group] : HIDE_INVALID;
   uint k = gl_LocalInvocationID.x;
-  if (k == 0u) sharedHits = 0u;
-  barrier();
   uint hits = 0u;
   uint v00 = slot * HIDE_POOL_VERTS + k;
   uvec2 r = slot < pc.numSlots ? rects[v00] : uvec2(HIDE_INVALID);
@@ -103,18 +108,21 @@ void main() {
       if (!(z >= pc.nearClip && z <= pc.farClip)) continue;
       ++hits;
       uint pixInBand = (y - pc.row0) * pc.rw + x;
-      uint64_t previous = atomicMin(keys[pixInBand * SPP + s],
-                                    (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle));
+      uint64_t mine = (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle);
+      uint64_t previous = atomicMin(keys[pixInBand * SPP + s], mine);
       if (previous == ~uint64_t(0)) {
         sampleColor[pixInBand * SPP + s] =
             vec4(wts.x * c00 + wts.y * c10 + wts.z * c01 + wts.w * c11, 1.0);
         pixelFlags[y * pc.rw + x] = 1u;
-      } else if (atomicOr(contested[pixInBand], 1u) == 0u) {
-        contestList[4u + atomicAdd(contestList[0], 1u)] = pixInBand;
+      } else if (mine < previous) {
+        uint word = pixInBand * MASK_WORDS + s / 32u;
+        if (atomicOr(contested[word], 1u << (s % 32u)) == 0u)
+          contestList[4u + atomicAdd(contestList[0], 1u)] = word;
       }
     }
   }
-  if (hits != 0u) atomicAdd(sharedHits, hits);
-  barrier();
-  if (k == 0u && sharedHits != 0u) atomicAdd(stats[2], sharedHits);
+  // No barrier (llvmpipe runs a workgroup's barriers as coroutine switches): one atomic per
+  // subgroup.
+  uint total = subgroupAdd(hits);
+  if (subgroupElect() && total != 0u) atomicAdd(stats[2], total);
 }

@@ -1,11 +1,13 @@
 #version 450
-// resolve() step 4: the contested pixels of a band (raster.comp: pixels where a sample was
-// hit by more than one opaque micropolygon, so the colour the first one wrote may be stale).
-// One invocation per sample of a listed pixel: decodes the sample's final winner (depth key:
+// resolve() step 4: the contested samples of a band (raster.comp: samples whose nearest
+// opaque micropolygon changed after the first one wrote its colour). One invocation per
+// sample of a listed 32-sample word, those without their contested bit return at once:
+// decodes the sample's final winner (depth key:
 // micropolygon and triangle) and interpolates Ci over that triangle at the sample (Gouraud):
 // premultiplied RGBA with alpha 1, or 0 where nothing opaque was hit. Dispatched indirectly
 // (resolve_args.comp); invocations loop when the list is longer than one dispatch.
-// Defines from the host: XS, YS (PixelSamples), SPP = XS * YS.
+// Defines from the host: XS, YS (PixelSamples), SPP = XS * YS, MASK_WORDS = ceil(SPP / 32),
+// WORD_SAMPLES = min(SPP, 32).
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "hide/common.glsl"
 
@@ -16,6 +18,7 @@ layout(std430, binding = 2) readonly buffer GridInfo { uvec4 gridInfo[]; };
 layout(std430, binding = 3) readonly buffer ContestList { uint contestList[]; };
 layout(std430, binding = 4) readonly buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 5) writeonly buffer SampleColor { vec4 sampleColor[]; };
+layout(std430, binding = 6) readonly buffer Contested { uint contested[]; };
 
 layout(push_constant) uniform Push {
   int rx0, ry0;
@@ -25,7 +28,9 @@ layout(push_constant) uniform Push {
 } pc;
 
 void resolveSample(uint item) {
-  uint pixInBand = contestList[4u + item / SPP], s = item % SPP;
+  uint word = contestList[4u + item / WORD_SAMPLES], bit = item % WORD_SAMPLES;
+  if ((contested[word] & (1u << bit)) == 0u) return;
+  uint pixInBand = word / MASK_WORDS, s = (word % MASK_WORDS) * 32u + bit;
   uint gid = pixInBand * SPP + s;
   uint64_t key = keys[gid];
   vec4 colour = vec4(0.0);
@@ -50,7 +55,7 @@ void resolveSample(uint item) {
 }
 
 void main() {
-  uint items = contestList[0] * SPP;
+  uint items = contestList[0] * WORD_SAMPLES;
   for (uint item = hideGroupIndex() * 64u + gl_LocalInvocationID.x; item < items;
        item += gl_NumWorkGroups.x * gl_NumWorkGroups.y * 64u)
     resolveSample(item);

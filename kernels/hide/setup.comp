@@ -16,6 +16,8 @@ layout(std430, binding = 3) readonly buffer GridInfo { uvec4 gridInfo[]; };
 layout(std430, binding = 4) writeonly buffer Rects { uvec2 rects[]; };
 layout(std430, binding = 5) buffer Counts { uint counts[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
+// Region rows [x, y] the slot's opaque micropolygons reach (x > y: none), for band_bin.comp.
+layout(std430, binding = 7) writeonly buffer SlotRows { uvec2 slotRows[]; };
 
 layout(push_constant) uniform Push {
   int rx0, ry0, rw, rh;  // sampling region in pixels (crop window plus the filter margin)
@@ -23,7 +25,7 @@ layout(push_constant) uniform Push {
   uint numSlots, allLayered;
 } pc;
 
-shared uint sharedVisible, sharedTransparent;
+shared uint sharedVisible, sharedTransparent, sharedRow0, sharedRow1;
 
 bool opaque(uint v) {
   return all(greaterThanEqual(vec3(verts1[v].zw, verts2[v]), vec3(HIDE_OPAQUE)));
@@ -38,6 +40,8 @@ void main() {
   if (k == 0u) {
     sharedVisible = 0u;
     sharedTransparent = 0u;
+    sharedRow0 = HIDE_INVALID;
+    sharedRow1 = 0u;
   }
   barrier();
   uvec4 info = slot < pc.numSlots ? gridInfo[slot] : uvec4(0u);
@@ -68,7 +72,12 @@ void main() {
         for (uint y = l.y; y <= h.y; ++y)
           for (uint x = l.x; x <= h.x; ++x) atomicAdd(counts[y * uint(pc.rw) + x], 1u);
       atomicAdd(sharedVisible, 1u);
-      if (transparent) atomicAdd(sharedTransparent, 1u);
+      if (transparent) {
+        atomicAdd(sharedTransparent, 1u);
+      } else {
+        atomicMin(sharedRow0, l.y);
+        atomicMax(sharedRow1, h.y);
+      }
     }
   }
   if (slot < pc.numSlots) rects[v00] = rect;
@@ -77,5 +86,6 @@ void main() {
     atomicAdd(stats[0], info.w);
     atomicAdd(stats[1], sharedVisible);
     atomicAdd(stats[4], sharedTransparent);
+    slotRows[slot] = uvec2(sharedRow0, sharedRow1);
   }
 }

@@ -37,7 +37,7 @@ struct RasterPush {
   int32_t rx0, ry0;
   uint32_t rw, row0, row1, numSlots, seed, jitter;
   float nearClip, farClip;
-  uint32_t pad[2];
+  uint32_t band, binned;
 };
 struct ResolvePush {
   int32_t rx0, ry0;
@@ -102,7 +102,9 @@ class HiderImpl final : public Hider {
     int layers = std::clamp(opt_.maxLayers, 1, 32);
     std::string layersDef = "#define MAX_LAYERS " + std::to_string(layers) + "\n";
     project_ = kernel(ctx_, "hide/project.comp", "", 6, sizeof(ProjectPush));
-    setup_ = kernel(ctx_, "hide/setup.comp", "", 7, sizeof(SetupPush));
+    setup_ = kernel(ctx_, "hide/setup.comp", "", 8, sizeof(SetupPush));
+    bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
+    bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
     scan_ = kernel(ctx_, "hide/scan.comp", "", 2, sizeof(ScanPush));
     scanAdd_ = kernel(ctx_, "hide/scan_add.comp", "", 2, sizeof(ScanPush));
     rowOffsets_ = kernel(ctx_, "hide/row_offsets.comp", "", 2, sizeof(RowPush));
@@ -114,9 +116,11 @@ class HiderImpl final : public Hider {
     sampleDefines_ = layersDef;
     const std::string strata = "#define XS " + std::to_string(opt_.xsamples) + "u\n#define YS " +
                                std::to_string(opt_.ysamples) + "u\n#define SPP " +
-                               std::to_string(spp) + "u\n";
-    raster_ = kernel(ctx_, "hide/raster.comp", strata, 11, sizeof(RasterPush));
-    resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 6, sizeof(ResolvePush));
+                               std::to_string(spp) + "u\n#define MASK_WORDS " +
+                               std::to_string((spp + 31) / 32) + "u\n#define WORD_SAMPLES " +
+                               std::to_string(std::min(spp, 32)) + "u\n";
+    raster_ = kernel(ctx_, "hide/raster.comp", strata, 13, sizeof(RasterPush));
+    resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 7, sizeof(ResolvePush));
     resolveArgs_ = kernel(ctx_, "hide/resolve_args.comp", "", 1, sizeof(ScanPush));
     filter_ = kernel(ctx_, "filter/filter.comp",
                      "#define FILTER " + std::to_string(filterId_) + "\n#define XS " +
@@ -183,6 +187,7 @@ class HiderImpl final : public Hider {
     vk::Buffer offsets = ctx_.createBuffer((regionPixels + 1) * 4, "hider.offsets");
     vk::Buffer statsBuf = ctx_.createBuffer(kStatsBytes, "hider.stats");
     vk::Buffer rowOffsets = ctx_.createBuffer((size_t(rh) + 1) * 4, "hider.rowOffsets");
+    vk::Buffer slotRows = ctx_.createBuffer(size_t(numSlots) * 8, "hider.slotRows");
     std::vector<vk::Buffer> scanSums;
     scanSums.reserve(8);  // recorded dispatches point at these: no reallocation
     {
@@ -200,7 +205,8 @@ class HiderImpl final : public Hider {
                    opt_.camera.farClip,
                    slots_,
                    opt_.opaqueRaster ? 0u : 1u};
-      vk::BufferRange sb[] = {verts_[0], verts_[1], verts_[2], gridInfo_, rects, offsets, statsBuf};
+      vk::BufferRange sb[] = {verts_[0], verts_[1], verts_[2], gridInfo_,
+                              rects,     offsets,   statsBuf,  slotRows};
       dispatch2D(*cmd, *setup_, sb, &sp, sizeof(sp), numSlots);
       cmd->endPass();
       cmd->barrier();
@@ -271,8 +277,10 @@ class HiderImpl final : public Hider {
     vk::Buffer sampleKeys = ctx_.createBuffer(maxBandSamples * 8, "hider.sampleKeys");
     vk::Buffer pixelFlags = ctx_.createBuffer(regionPixels * 4, "hider.pixelFlags");
     const uint64_t maxBandPixels = maxBandSamples / spp;
-    vk::Buffer contested = ctx_.createBuffer(maxBandPixels * 4, "hider.contested");
-    vk::Buffer contestList = ctx_.createBuffer((maxBandPixels + 4) * 4, "hider.contestList");
+    const uint32_t maskWords = (spp + 31) / 32;
+    vk::Buffer contested = ctx_.createBuffer(maxBandPixels * maskWords * 4, "hider.contested");
+    vk::Buffer contestList =
+        ctx_.createBuffer((maxBandPixels * maskWords + 4) * 4, "hider.contestList");
     vk::Buffer outColor = ctx_.createBuffer(pixels * 16, "hider.outColor");
     vk::Buffer outDepth = ctx_.createBuffer(pixels * 4, "hider.outDepth");
 
@@ -290,6 +298,36 @@ class HiderImpl final : public Hider {
     // Only transparent micropolygons have candidate lists.
     const bool lists = anyTransparent && allEntries > 0;
     if (lists && scatterOnce) scatter(0, rh, 0);
+    // Per band, the grids whose opaque micropolygons reach it, so the raster pass of a band
+    // runs only on those (lists of numBands x numSlots entries, where they fit).
+    const uint32_t numBands = uint32_t(bands.size());
+    const uint64_t bandSlotBytes = uint64_t(numBands) * numSlots * 4;
+    const bool binned = numBands > 1 && bandSlotBytes <= std::min<uint64_t>(maxBinding_, 64 << 20);
+    vk::Buffer bandRows, bandInfo, bandSlots;
+    if (binned) {
+      std::vector<uint32_t> rows;
+      for (const Band& b : bands) {
+        rows.push_back(b.out0);
+        rows.push_back(b.out1 + 2 * my_);
+      }
+      bandRows = ctx_.createBuffer(rows.size() * 4, "hider.bandRows");
+      ctx_.upload(bandRows, rows.data(), rows.size() * 4);
+      bandInfo = ctx_.createBuffer(size_t(numBands) * 16, "hider.bandInfo");
+      bandSlots = ctx_.createBuffer(bandSlotBytes, "hider.bandSlots");
+      cmd->fill(bandInfo, 0, bandInfo.size(), 0);
+      cmd->barrier();
+      cmd->beginPass("hide.bin");
+      ScanPush bp{numSlots, {numBands, 0, 0}};
+      vk::BufferRange bb[] = {slotRows, bandRows, bandInfo, bandSlots};
+      dispatch2D(*cmd, *bandBin_, bb, &bp, sizeof(bp), ceilDiv(numSlots, 64));
+      cmd->barrier();
+      ScanPush ap{numBands, {0, 0, 0}};
+      vk::BufferRange ab[] = {bandInfo};
+      cmd->dispatch(*bandArgs_, ab, &ap, sizeof(ap), ceilDiv(numBands, 64));
+      cmd->endPass();
+      cmd->barrier();
+    }
+    uint32_t bandIndex = 0;
     for (const Band& b : bands) {
       uint32_t row0 = b.out0, row1 = b.out1 + 2 * my_;  // region rows sampled
       uint32_t entryBase = scatterOnce ? 0u : rowStart[row0];
@@ -300,7 +338,7 @@ class HiderImpl final : public Hider {
       cmd->fill(sampleKeys, 0, bandPixels * spp * 8, 0xFFFFFFFFu);
       cmd->fill(sampleColor, 0, bandPixels * spp * 16, 0);
       cmd->fill(pixelFlags, size_t(row0) * rw * 4, bandPixels * 4, 0);
-      cmd->fill(contested, 0, bandPixels * 4, 0);
+      cmd->fill(contested, 0, bandPixels * maskWords * 4, 0);
       cmd->fill(contestList, 0, 16, 0);
       cmd->endPass();
       cmd->barrier();
@@ -315,23 +353,31 @@ class HiderImpl final : public Hider {
                      opt_.jitter ? 1u : 0u,
                      opt_.camera.nearClip,
                      opt_.camera.farClip,
-                     {0, 0}};
-      vk::BufferRange rsb[] = {verts_[0],  verts_[1],  verts_[2],  gridInfo_,
-                               rects,      sampleKeys, statsBuf,   sampleColor,
-                               pixelFlags, contested,  contestList};
-      dispatch2D(*cmd, *raster_, rsb, &rsp, sizeof(rsp), slots_);
+                     bandIndex,
+                     binned ? 1u : 0u};
+      const vk::Buffer& bandSlotsOrAny = binned ? bandSlots : rects;
+      const vk::Buffer& bandInfoOrAny = binned ? bandInfo : rects;
+      vk::BufferRange rsb[] = {verts_[0],   verts_[1],      verts_[2],    gridInfo_,  rects,
+                               sampleKeys,  statsBuf,       sampleColor,  pixelFlags, contested,
+                               contestList, bandSlotsOrAny, bandInfoOrAny};
+      if (binned)
+        cmd->dispatchIndirect(*raster_, rsb, &rsp, sizeof(rsp), bandInfo,
+                              size_t(bandIndex) * 16 + 4);
+      else
+        dispatch2D(*cmd, *raster_, rsb, &rsp, sizeof(rsp), slots_);
+      ++bandIndex;
       cmd->endPass();
       cmd->barrier();
       // Pixels where opaque micropolygons overlap get their colours from the final keys.
       cmd->beginPass("hide.resolve");
-      ScanPush ap{spp, {0, 0, 0}};
+      ScanPush ap{std::min(spp, 32u), {0, 0, 0}};
       vk::BufferRange ab[] = {contestList};
       cmd->dispatch(*resolveArgs_, ab, &ap, sizeof(ap), 1);
       cmd->barrier();
       ResolvePush rvp{regionX0_, regionY0_, rw, row0, row1 - row0, opt_.seed, opt_.jitter ? 1u : 0u,
                       0};
-      vk::BufferRange rvb[] = {verts_[0],   verts_[1],  gridInfo_,
-                               contestList, sampleKeys, sampleColor};
+      vk::BufferRange rvb[] = {verts_[0],  verts_[1],   gridInfo_, contestList,
+                               sampleKeys, sampleColor, contested};
       cmd->dispatchIndirect(*resolve_, rvb, &rvp, sizeof(rvp), contestList, 4);
       cmd->endPass();
       cmd->barrier();
@@ -470,7 +516,7 @@ class HiderImpl final : public Hider {
   }
   std::string sampleDefines_;
   std::shared_ptr<vk::Pipeline> project_, setup_, scan_, scanAdd_, rowOffsets_, scatter_, sample_,
-      raster_, resolve_, resolveArgs_, filter_;
+      raster_, resolve_, resolveArgs_, bandBin_, bandArgs_, filter_;
   vk::Buffer verts_[3], gridInfo_;
   std::vector<vk::Buffer> retired_;
   uint32_t slots_ = 0, capacity_ = 0;
