@@ -169,7 +169,7 @@ TEST_F(GpuTest, HiderOpaqueRasterAgreesWithTheLayeredPath) {
         return Vec3{160 * u, -120 * v, 3.0f + 1.5f * u};
       },
       {0.2f, 0.2f, 0.9f}, kOpaque, TSL_GRID_TWO_SIDED));
-  for (int samples : {1, 3, 4}) {
+  for (int samples : {1, 3, 4, 8}) {  // 8 x 8: two 32-sample contest words per pixel
     HiderOptions o = boxOptions(160, 120, samples);
     o.filter = "gaussian";
     o.xwidth = o.ywidth = 2;
