@@ -115,7 +115,9 @@ class Gen {
     if (lightsLinked_) {
       for (size_t i = 0; i < g_.lights.size(); ++i) {
         size_t start = code.size();
+        curLight_ = int(i);
         emitMember(g_.lights[i], "light");
+        curLight_ = -1;
         lightCacheable_.push_back(lightIsCacheable(code.substr(start)));
       }
       code += lightDispatch();
@@ -236,6 +238,18 @@ class Gen {
   uint32_t memberWords_ = 0;                 // words of the shader being generated
   uint32_t gridWords_ = 0, lightWords_ = 0;  // per grid (all members), per light instance
   std::set<std::string> prologues_;          // shader functions that have a *_uniforms
+  // A light's slot (its parameters and prologue values) is copied into the light's globals by
+  // its caller, not read by the light's own code: inside control flow lavapipe reads even a
+  // constant address lane by lane, while the caller can read the slot of a fixed light list
+  // once at the top of the kernel (see lightPreload()).
+  struct SlotVar {
+    std::string lhs;  // the global it goes to
+    Type type;        // float, triple, matrix or string element
+    uint32_t offset;  // word in the slot
+  };
+  int curLight_ = -1;                               // index in g_.lights being generated
+  std::set<int> slotLights_;                        // light types read from their slots
+  std::map<int, std::vector<SlotVar>> lightSlots_;  // per light type with a slot
   std::string guard() const {
     if (masks_.empty()) return "true";
     std::string g;
@@ -332,16 +346,36 @@ class Gen {
       indent_ = 1;
       std::string body = ind() + "tsl_lit = false;\n";
       if (kind_ != ShaderKind::Light) body += ind() + "tsl_shaderMat = tsl_params[tsl_pb];\n";
-      body += paramLoads(f);
       uniformValues_.clear();
       hoistedLocals_.clear();
+      paramSlots_.clear();
       memberWords_ = 0;
-      hoistOn_ = g_.hoistUniforms && cur_->values != nullptr;
+      bool hoist = g_.hoistUniforms && cur_->values != nullptr;
+      if (hoist && kind_ == ShaderKind::Light) {
+        slotLights_.insert(curLight_);
+        memberWords_ = 1;  // word 0: the instance's "shader" matrix (tsl_callLight)
+        body += lightParamLoads(f);
+      } else {
+        body += paramLoads(f);
+      }
+      hoistOn_ = hoist;
       body += functionBody(f, rootMasked, "");
       hoistOn_ = false;
       if (kind_ == ShaderKind::Light) body += ind() + "return tsl_lit;\n";
-      if (!uniformValues_.empty()) body = ind() + "uint tsl_ub = " + uniformBase() + ";\n" + body;
+      if (kind_ != ShaderKind::Light && !uniformValues_.empty())
+        body = ind() + "uint tsl_ub = " + uniformBase() + ";\n" + body;
       std::string out = sig + " {\n" + body + "}\n" + uniformPrologue(f);
+      if (kind_ == ShaderKind::Light && lightSlots_.count(curLight_)) {
+        // The generic caller's copy of the slot into the light's globals.
+        out += "void " + f->glsl + "_load(uint tsl_ub) {\n";
+        for (const SlotVar& v : lightSlots_[curLight_])
+          out += "  " + v.lhs + " = " +
+                 slotRead(
+                     v.type, [](uint32_t k) { return "tsl_uniforms[tsl_ub + " + u32(k) + "]"; },
+                     v.offset) +
+                 ";\n";
+        out += "}\n";
+      }
       if (kind_ == ShaderKind::Light)
         lightWords_ = std::max(lightWords_, memberWords_);
       else
@@ -568,7 +602,25 @@ class Gen {
     memberWords_ += prologueWords(t);
     uniformValues_.push_back({t, code, local, off});
     if (local) hoistedLocals_.insert(local);
+    if (light) {
+      std::string g = func_->glsl + "_u" + std::to_string(off);
+      moduleVars_.push_back(glslType(t) + " " + g + ";\n");
+      lightSlots_[curLight_].push_back({g, t, off});
+      return g;
+    }
     return uniformLoad(t, off);
+  }
+  // The GLSL value of type t (float, triple, matrix, string) in the slot words from `off`;
+  // word(k) is the uint expression of word k.
+  static std::string slotRead(const Type& t, const std::function<std::string(uint32_t)>& word,
+                              uint32_t off) {
+    if (t.kind == TypeKind::String) return word(off);
+    auto w = [&](int i) { return "uintBitsToFloat(" + word(off + uint32_t(i)) + ")"; };
+    if (t.kind == TypeKind::Float) return w(0);
+    if (t.isTriple()) return "vec3(" + w(0) + ", " + w(1) + ", " + w(2) + ")";
+    std::string m = "mat4(";
+    for (int i = 0; i < 16; ++i) m += (i ? ", " : "") + w(i);
+    return m + ")";
   }
   // tsl_ub, the shader's base in tsl_uniforms[]: its grid's slot, or its light instance's.
   std::string uniformBase() const {
@@ -601,16 +653,64 @@ class Gen {
     }
     return s;
   }
+  // A light's parameters live in its light instance's slot (the prologue decodes them once per
+  // light instance): with the light list fixed, the slot's address is a compile-time function
+  // of push constants, which lavapipe reads as one scalar load instead of a per-lane loop.
+  struct ParamSlot {
+    const VarDecl* var;
+    uint32_t offset;
+    int count;  // elements
+  };
+  std::vector<ParamSlot> paramSlots_;  // of the light being generated
+  std::string lightParamLoads(FuncDecl* f) {
+    std::string out;
+    for (VarDecl* v : f->formals) {
+      Type el = v->type.element();
+      int n = v->type.arraySize > 0 ? v->type.arraySize : 1;
+      auto lhs = [&](int e) {
+        return v->type.arraySize > 0 ? v->glsl + "[" + std::to_string(e) + "]" : v->glsl;
+      };
+      std::vector<std::string> strs;
+      std::vector<float> floats;
+      if (folder().paramStrings(v, &strs)) {
+        for (int e = 0; e < n; ++e)
+          out += ind() + lhs(e) + " = " + u32(intern(strs[size_t(e)])) + ";\n";
+        continue;
+      }
+      if (folder().paramFloats(v, &floats)) {
+        for (int e = 0; e < n; ++e) out += ind() + lhs(e) + " = " + flt(floats[size_t(e)]) + ";\n";
+        continue;
+      }
+      ParamSlot slot{v, memberWords_, n};
+      uint32_t per = prologueWords(el);
+      memberWords_ += per * uint32_t(n);
+      paramSlots_.push_back(slot);
+      for (int e = 0; e < n; ++e)
+        lightSlots_[curLight_].push_back({lhs(e), el, slot.offset + uint32_t(e) * per});
+    }
+    return out;
+  }
+
   // `void <shader>_uniforms(uint tsl_pb)`: the shader's parameters, then its prologue values in
   // program order (a value may use the locals before it), each stored in its slot.
   std::string uniformPrologue(FuncDecl* f) {
-    if (uniformValues_.empty()) return "";
+    if (uniformValues_.empty() && paramSlots_.empty()) return "";
     prologues_.insert(f->glsl);
     indent_ = 1;
     std::string s = "void " + f->glsl + "_uniforms(uint tsl_pb) {\n";
     if (kind_ != ShaderKind::Light) s += "  tsl_shaderMat = tsl_params[tsl_pb];\n";
     s += "  uint tsl_ub = " + uniformBase() + ";\n";
     s += paramLoads(f);
+    for (const ParamSlot& p : paramSlots_)
+      for (int e = 0; e < p.count; ++e) {
+        std::string v =
+            p.var->type.arraySize > 0 ? p.var->glsl + "[" + std::to_string(e) + "]" : p.var->glsl;
+        uint32_t off = p.offset + uint32_t(e) * prologueWords(p.var->type.element());
+        if (p.var->type.element().kind == TypeKind::String)
+          s += "  tsl_uniforms[tsl_ub + " + u32(off) + "] = " + v + ";\n";
+        else
+          s += uniformStore(p.var->type.element(), off, v);
+      }
     std::set<const VarDecl*> declared;
     for (const UniformValue& u : uniformValues_) {
       std::string name;
@@ -2041,39 +2141,124 @@ class Gen {
 
   // ------------------------------------------------------------------------------------
   // Group-level functions: light dispatch and the lighting built-ins.
+  // The fixed light list's records and slots, read once at the top of the kernel, where
+  // lavapipe loads a push-constant address as one scalar (inside any control flow it loads
+  // lane by lane): private copies the light calls use instead of the buffers.
+  static std::string preloadWord(size_t j, uint32_t k) {
+    return "tsl_fw" + std::to_string(j) + "_" + std::to_string(k);
+  }
+  uint32_t slotWordsOf(int type) {
+    uint32_t n = 1;
+    for (const SlotVar& v : lightSlots_[type])
+      n = std::max(n, v.offset + (v.type.kind == TypeKind::String ? 1u : prologueWords(v.type)));
+    return n;
+  }
+  std::string lightRecords() {
+    std::string s = "TslLight tsl_lightRecord(uint li) {\n";
+    if (g_.fixedLights)
+      for (size_t j = 0; j < g_.fixedLights->size(); ++j)
+        s += "  if (li == " + u32((*g_.fixedLights)[j].instance) + ") return tsl_flr" +
+             std::to_string(j) + ";\n";
+    return s + "  return tsl_lights[li];\n}\n";
+  }
+  std::string lightPreload() {
+    if (!lightsLinked_ || !g_.fixedLights || g_.fixedLights->empty()) return "";
+    std::string s;
+    if (lightWords_ > 0)
+      s += "  uint tsl_fwBase = tsl_pc.uniformBase + tsl_pc.numGrids * TSL_GRID_UNIFORM_WORDS;\n";
+    for (size_t j = 0; j < g_.fixedLights->size(); ++j) {
+      const GroupDesc::FixedLight& fl = (*g_.fixedLights)[j];
+      moduleVars_.push_back("TslLight tsl_flr" + std::to_string(j) + ";\n");
+      s += "  tsl_flr" + std::to_string(j) + " = tsl_lights[" + u32(fl.instance) + "];\n";
+      if (lightWords_ == 0 || fl.type >= g_.lights.size()) continue;
+      uint32_t words = slotWordsOf(int(fl.type));
+      for (uint32_t k = 0; k < words; ++k) {
+        moduleVars_.push_back("uint " + preloadWord(j, k) + ";\n");
+        s += "  " + preloadWord(j, k) + " = tsl_uniforms[tsl_fwBase + " + u32(fl.instance) +
+             " * TSL_LIGHT_UNIFORM_WORDS + " + u32(k) + "];\n";
+      }
+    }
+    return s;
+  }
+
   std::string lightDispatch() {
     std::string s;
-    s += "uint tsl_lightCount() { return tsl_grid.lightList == TSL_NONE ? 0u : "
-         "tsl_lightLists[tsl_grid.lightList]; }\n";
-    s += "uint tsl_lightIndex(uint i) { return tsl_lightLists[tsl_grid.lightList + 1u + i]; }\n";
+    if (g_.fixedLights) {
+      // Every grid of the group has this light list: a constant loop the driver can unroll,
+      // with constant light indices (and so constant slot addresses) in each copy.
+      const std::vector<GroupDesc::FixedLight>& l = *g_.fixedLights;
+      std::string n = u32(uint32_t(l.size()));
+      if (!l.empty()) {
+        s += "const uint tsl_fixedLights[" + n + "] = uint[" + n + "](";
+        for (size_t i = 0; i < l.size(); ++i) s += (i ? ", " : "") + u32(l[i].instance);
+        s += ");\n";
+      }
+      s += "uint tsl_lightCount() { return " + n + "; }\n";
+      s += std::string("uint tsl_lightIndex(uint i) { return ") +
+           (l.empty() ? "0u" : "tsl_fixedLights[i]") + "; }\n";
+    } else {
+      s += "uint tsl_lightCount() { return tsl_grid.lightList == TSL_NONE ? 0u : "
+           "tsl_lightLists[tsl_grid.lightList]; }\n";
+      s += "uint tsl_lightIndex(uint i) { return tsl_lightLists[tsl_grid.lightList + 1u + i]; }\n";
+    }
+    s += lightRecords();
     s += "bool tsl_lightIsAmbient(uint type) {\n";
     std::string amb;
     for (size_t i = 0; i < g_.lights.size(); ++i)
       if (!g_.lights[i]->module->shader->hasIlluminateOrSolar)
         amb += (amb.empty() ? "" : " || ") + std::string("type == ") + u32(uint32_t(i));
     s += "  return " + (amb.empty() ? std::string("false") : amb) + ";\n}\n";
-    s += "bool tsl_lightUsable(uint li) {\n  TslLight lt = tsl_lights[li];\n"
+    s += "bool tsl_lightUsable(uint li) {\n  TslLight lt = tsl_lightRecord(li);\n"
          "  return (lt.flags & TSL_LIGHT_ON) != 0u && lt.shaderType < " +
          u32(uint32_t(g_.lights.size())) + " && !tsl_lightIsAmbient(lt.shaderType);\n}\n";
     s += "bool tsl_lightInCategory(uint li, uint cat) {\n"
-         "  uint off = tsl_lights[li].categories;\n"
+         "  uint off = tsl_lightRecord(li).categories;\n"
          "  if (off == TSL_NONE) return false;\n"
          "  uint n = tsl_lightLists[off];\n"
          "  for (uint i = 0u; i < n; ++i) if (tsl_lightLists[off + 1u + i] == cat) return true;\n"
          "  return false;\n}\n";
     s += "bool tsl_callLight(uint li, vec3 ps, vec3 axis) {\n"
-         "  TslLight lt = tsl_lights[li];\n"
+         "  TslLight lt = tsl_lightRecord(li);\n"
          "  tsl_curLightType = lt.shaderType;\n"
          "  tsl_curLight = li;\n"
          "  l_Ps = ps; l_P = ps; l_L = vec3(0.0); l_Cl = vec3(0.0); l_Ol = vec3(0.0);\n"
          "  tsl_lightAxis = axis;\n"
          "  uint savedMat = tsl_shaderMat;\n"
-         "  tsl_shaderMat = tsl_params[lt.params];\n"
          "  bool savedLit = tsl_lit;\n"
          "  bool lit = false;\n";
-    for (size_t i = 0; i < g_.lights.size(); ++i)
-      s += std::string("  ") + (i ? "else " : "") + "if (lt.shaderType == " + u32(uint32_t(i)) +
-           ") lit = " + g_.lights[i]->module->shader->glsl + "(lt.params);\n";
+    // A light of the fixed list: its slot was read at the top of the kernel (lightPreload()).
+    if (g_.fixedLights && lightWords_ > 0)
+      for (size_t j = 0; j < g_.fixedLights->size(); ++j) {
+        const GroupDesc::FixedLight& fl = (*g_.fixedLights)[j];
+        if (fl.type >= g_.lights.size()) continue;
+        s += "  " + std::string(j ? "else " : "") + "if (li == " + u32(fl.instance) + ") {\n";
+        s += "    tsl_shaderMat = " + preloadWord(j, 0) + ";\n";
+        for (const SlotVar& v : lightSlots_[int(fl.type)])
+          s += "    " + v.lhs + " = " +
+               slotRead(
+                   v.type, [&](uint32_t k) { return preloadWord(j, k); }, v.offset) +
+               ";\n";
+        s += "    lit = " + g_.lights[fl.type]->module->shader->glsl + "(lt.params);\n  } ";
+      }
+    bool anyFixed = g_.fixedLights && lightWords_ > 0 && !g_.fixedLights->empty();
+    // A fixed list's grids call no other light: the general dispatch is only for other groups.
+    if (anyFixed) {
+      s += "\n";
+    } else {
+      s += std::string("  {\n") + "    tsl_shaderMat = " +
+           (lightWords_ > 0 ? "tsl_uniforms[tsl_luBase + li * TSL_LIGHT_UNIFORM_WORDS]"
+                            : "tsl_params[lt.params]") +
+           ";\n";
+      for (size_t i = 0; i < g_.lights.size(); ++i) {
+        const std::string& fn = g_.lights[i]->module->shader->glsl;
+        s += std::string("    ") + (i ? "else " : "") + "if (lt.shaderType == " + u32(uint32_t(i)) +
+             ") {\n";
+        if (lightSlots_.count(int(i)))
+          s += "      " + fn + "_load(tsl_luBase + li * TSL_LIGHT_UNIFORM_WORDS);\n";
+        s += "      lit = " + fn + "(lt.params);\n    }\n";
+      }
+      s += "  }\n";
+    }
     s += "  tsl_shaderMat = savedMat;\n  tsl_lit = savedLit;\n  return lit;\n}\n";
     // __nondiffuse / __nonspecular of the light that ran last.
     for (const char* which : {"__nondiffuse", "__nonspecular"}) {
@@ -2191,7 +2376,7 @@ class Gen {
       s += "vec3 tsl_ambient() {\n  vec3 c = vec3(0.0);\n"
            "  for (uint i = 0u; i < tsl_lightCount(); ++i) {\n"
            "    uint li = tsl_lightIndex(i);\n"
-           "    TslLight lt = tsl_lights[li];\n"
+           "    TslLight lt = tsl_lightRecord(li);\n"
            "    if ((lt.flags & TSL_LIGHT_ON) == 0u || !tsl_lightIsAmbient(lt.shaderType)) "
            "continue;\n"
            "    tsl_callLight(li, g_P, g_N);\n    c += l_Cl;\n  }\n  return c;\n}\n";
@@ -2257,7 +2442,8 @@ class Gen {
          "      TslLight lt = tsl_lights[li];\n"
          "      tsl_curLight = li;\n"
          "      tsl_curLightType = lt.shaderType;\n"
-         "      tsl_shaderMat = tsl_params[lt.params];\n";
+         "      tsl_shaderMat = tsl_params[lt.params];\n"
+         "      tsl_uniforms[tsl_luBase + li * TSL_LIGHT_UNIFORM_WORDS] = tsl_shaderMat;\n";
     bool first = true;
     for (size_t i = 0; i < g_.lights.size() && lightsLinked_; ++i) {
       const std::string& fn = g_.lights[i]->module->shader->glsl;
@@ -2271,7 +2457,7 @@ class Gen {
   }
 
   std::string mainFunction() {
-    std::string s = "void main() {\n";
+    std::string s = "void main() {\n" + lightPreload();
     if (gridWords_ + lightWords_ > 0) s += prologueMain();
     s +=
         "  if (gl_WorkGroupID.x >= tsl_pc.numGrids) return;\n"
@@ -2317,7 +2503,7 @@ class Gen {
       s += "  g_Ci = vec3(0.0);\n"
            "  for (uint i = 0u; i < tsl_lightCount(); ++i) {\n"
            "    uint li = tsl_lightIndex(i);\n"
-           "    if ((tsl_lights[li].flags & TSL_LIGHT_ON) == 0u) continue;\n"
+           "    if ((tsl_lightRecord(li).flags & TSL_LIGHT_ON) == 0u) continue;\n"
            "    tsl_callLight(li, g_P, g_N);\n    g_Ci += l_Cl;\n  }\n";
     }
     s += "  if (tsl_k < tsl_n) {\n"

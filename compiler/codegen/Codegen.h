@@ -32,6 +32,7 @@ struct GroupInput {
   // The uniform prologue for specialised members (GroupDesc::hoistUniforms); its layout goes
   // to queries->uniforms.
   bool hoistUniforms = true;
+  const std::vector<GroupDesc::FixedLight>* fixedLights = nullptr;  // GroupDesc::fixedLights
 };
 
 // Fills valueOffset/words and returns the parameter block size in words.

@@ -149,6 +149,7 @@ std::string link(const GroupDesc& group, const std::function<uint32_t(const std:
     const char* env = std::getenv("TESSERA_SL_HOIST");
     in.hoistUniforms = group.hoistUniforms && !(env && std::string(env) == "0");
   }
+  if (group.fixedLights) in.fixedLights = &*group.fixedLights;
   bool ok = true;
   auto make = [&](const CompiledShader* s, const std::string& prefix,
                   const std::optional<InstanceValues>* values) -> GroupMember* {

@@ -343,6 +343,12 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
   }
   // Each shader is its own instance: specialised on the values given to it.
   group.hoistUniforms = o.hoistUniforms;
+  // Every grid sees every light (lightLists below): the kernel's light loops are constant.
+  if (o.fixedLightList) {
+    group.fixedLights.emplace();
+    for (uint32_t i = 0; i < uint32_t(group.lights.size()); ++i)
+      group.fixedLights->push_back({i, i});
+  }
   if (group.surface) group.surfaceValues = instanceValues(*main, o.shader.params);
   if (group.displacement) group.displacementValues = instanceValues(*main, o.shader.params);
   if (group.atmosphere) group.atmosphereValues = instanceValues(*main, o.shader.params);

@@ -67,6 +67,8 @@ struct ShadeOptions {
   std::vector<std::string> textureDirs;
   // The group's uniform prologue (sl::GroupDesc::hoistUniforms); false: computed per point.
   bool hoistUniforms = true;
+  // The group's light list is fixed (sl::GroupDesc::fixedLights); false: read per grid.
+  bool fixedLightList = true;
 };
 
 struct Output {

@@ -76,7 +76,16 @@ struct Group {
   std::shared_ptr<vk::Pipeline> pipeline;
   bool failed = false;
   sl::GroupQueries queries;  // attribute(), option() ... answered per primitive (HostQueries.h)
+  // The light list every primitive of the group has (sl::GroupDesc::fixedLights); unset: the
+  // kernel reads each grid's.
+  std::optional<std::vector<sl::GroupDesc::FixedLight>> fixedLights;
 };
+
+// Light lists a combination of shaders may be specialised on (one kernel each); primitives
+// with further lists share a kernel that reads the list per grid.
+constexpr size_t kMaxFixedLightLists = 4;
+// Longer lists are read per grid: the fixed path inlines each light of the list.
+constexpr size_t kMaxFixedLights = 8;
 
 struct PrimRecord {
   geom::Primitive prim;
@@ -396,6 +405,9 @@ void Renderer::renderWorld(const state::World& world) {
   if (!defaultSurface) throw vk::Error("the default surface shader could not be built");
   std::vector<Group> groups;
   std::map<std::tuple<const void*, const void*, const void*, std::string>, int> groupOf;
+  std::map<std::tuple<const void*, const void*, const void*, std::string>,
+           std::set<std::vector<uint32_t>>>
+      fixedListsOf;
   std::vector<PrimRecord> prims;
   for (const state::GeometryItem& item : world.geometry) {
     std::vector<geom::Primitive> built;
@@ -458,6 +470,17 @@ void Renderer::renderWorld(const state::World& world) {
         auto key = std::make_tuple(
             (const void*)disp, (const void*)surf, (const void*)atm,
             keyOf(g.displacementValues) + keyOf(g.surfaceValues) + keyOf(g.atmosphereValues));
+        // Specialised on the primitive's light list, for the first few lists of these shaders.
+        std::set<std::vector<uint32_t>>& lists = fixedListsOf[key];
+        if (on.size() <= kMaxFixedLights &&
+            (lists.count(on) || lists.size() < kMaxFixedLightLists)) {
+          lists.insert(on);
+          g.fixedLights.emplace();
+          for (uint32_t l : on) g.fixedLights->push_back({l, fr.lights[l].shaderType});
+          std::string listKey = "|lights";
+          for (uint32_t l : on) listKey += " " + std::to_string(l);
+          std::get<3>(key) += listKey;
+        }
         auto [git, inserted] = groupOf.emplace(key, int(groups.size()));
         if (inserted) groups.push_back(std::move(g));
         r.group = git->second;
@@ -520,6 +543,7 @@ void Renderer::renderWorld(const state::World& world) {
     desc.surfaceValues = g.surfaceValues;
     desc.atmosphereValues = g.atmosphereValues;
     desc.lightValues = lightTypeValues;
+    desc.fixedLights = g.fixedLights;
     std::string error;
     if (const char* dump = std::getenv("TESSERA_DUMP_GROUPS")) {
       // Debugging aid: the linked GLSL of each shading group.

@@ -219,5 +219,52 @@ TEST_F(StringRender, UniformPrologueValuesArePerPrimitiveAndPerLightInstance) {
   EXPECT_GT(r.stats.grids, 2u);
 }
 
+TEST_F(StringRender, LightListsBeyondTheFixedOnesAreReadPerGrid) {
+  // Six quads with six different light lists: the first four lists get kernels of their own
+  // (the list fixed at link time), the last two share one that reads each grid's list.
+  writeShader("lsum", R"(surface lsum() {
+    color sum = 0;
+    illuminance(P) { sum += Cl; }
+    Ci = sum;
+    Oi = 1;
+  })");
+  writeShader("klight", R"(light klight(float intensity = 1; float angle = 0) {
+    uniform float k = intensity * cos(angle);
+    illuminate(point "shader" (0, 0, 0)) { Cl = color(k, 0, 0); }
+  })");
+  const float in[3] = {0.5f, 0.25f, 0.125f}, an[3] = {0.2f, 0.7f, 1.3f};
+  // Which of the three lights each quad sees (bit l: light l + 1).
+  const int on[6] = {1, 2, 4, 3, 5, 6};
+  std::string rib = R"(Format 96 16 1
+    Projection "orthographic"
+    ScreenWindow -6 6 -1 1
+    PixelSamples 1 1
+    PixelFilter "box" 1 1
+    WorldBegin
+  )";
+  for (int l = 0; l < 3; ++l)
+    rib += "LightSource \"klight\" " + std::to_string(l + 1) + " \"intensity\" [" +
+           std::to_string(in[l]) + "] \"angle\" [" + std::to_string(an[l]) + "]\n";
+  rib += "Surface \"lsum\"\nTranslate 0 0 5\n";
+  for (int q = 0; q < 6; ++q) {
+    rib += "AttributeBegin\n";
+    for (int l = 0; l < 3; ++l)
+      rib += "Illuminate " + std::to_string(l + 1) + " " + ((on[q] >> l) & 1 ? "1" : "0") + "\n";
+    float x0 = -6.0f + 2.0f * float(q);
+    rib += "Polygon \"P\" [" + std::to_string(x0) + " -1 0  " + std::to_string(x0 + 2) + " -1 0  " +
+           std::to_string(x0 + 2) + " 1 0  " + std::to_string(x0) + " 1 0]\nAttributeEnd\n";
+  }
+  rib += "WorldEnd\n";
+  Rendered r = render(rib);
+  ASSERT_EQ(r.image.width, 96);
+  for (int q = 0; q < 6; ++q) {
+    double want = 0;
+    for (int l = 0; l < 3; ++l)
+      if ((on[q] >> l) & 1) want += double(in[l]) * std::cos(double(an[l]));
+    EXPECT_NEAR(r.at(16 * q + 8, 8, 0), want, 1e-5) << "quad " << q;
+  }
+  EXPECT_EQ(r.stats.groups, 5u);  // four fixed lists, one kernel reading the list per grid
+}
+
 }  // namespace
 }  // namespace tessera

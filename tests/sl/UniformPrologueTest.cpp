@@ -140,12 +140,17 @@ TEST(UniformPrologue, ALightsUniformsArePerLightInstance) {
   ASSERT_TRUE(surface && light);
   Linked l = link(surface.get(), {light.get()}, true);
   EXPECT_EQ(l.uniforms.gridWords, 0u);
-  // k (1 word), tint (3), the illuminate() position point "shader" (0, 0, 0) (3).
-  EXPECT_EQ(l.uniforms.lightWords, 7u) << l.glsl;
+  // The "shader" matrix (1 word), the parameters intensity and angle (1 each), k (1), tint (3),
+  // the illuminate() position point "shader" (0, 0, 0) (3).
+  EXPECT_EQ(l.uniforms.lightWords, 10u) << l.glsl;
   std::string body = l.function("l0_main");
   EXPECT_EQ(count(body, "cos("), 0u) << body;
   EXPECT_EQ(count(body, "sqrt("), 0u) << body;
-  EXPECT_NE(body.find("tsl_curLight * TSL_LIGHT_UNIFORM_WORDS"), std::string::npos);
+  // The light's code reads neither its parameter block nor its slot: its caller copies the
+  // slot into its globals (l0_main_load for a list read per grid).
+  EXPECT_EQ(body.find("tsl_params"), std::string::npos) << body;
+  EXPECT_EQ(body.find("tsl_uniforms"), std::string::npos) << body;
+  EXPECT_NE(l.glsl.find("void l0_main_load(uint tsl_ub)"), std::string::npos);
 }
 
 class UniformPrologueGpu : public GpuTest {};
@@ -200,6 +205,37 @@ TEST_F(UniformPrologueGpu, ValuesMatchTheArithmeticAndThePerPointKernel) {
     }
 }
 
+TEST(UniformPrologue, AFixedLightListIsReadOnceAtTheTopOfTheKernel) {
+  auto surface = compile("surface d() { Ci = diffuse(N); }");
+  auto light = compile(R"(light pl(float intensity = 1; point from = point "shader" (0, 0, 0)) {
+  illuminate(from) { Cl = intensity / (L . L); }
+})");
+  ASSERT_TRUE(surface && light);
+  sl::GroupDesc g;
+  g.surface = surface.get();
+  g.lights = {light.get()};
+  g.surfaceValues = sl::InstanceValues{};
+  g.lightValues = {sl::InstanceValues{}};
+  g.fixedLights = std::vector<sl::GroupDesc::FixedLight>{{3, 0}, {1, 0}};
+  sl::GroupQueries q;
+  std::string glsl = sl::linkGroup(g, internId, &q);
+  ASSERT_FALSE(glsl.empty());
+  // Constant loop over the list; each light's record and slot words read before any control
+  // flow of main(); the per-grid list is not read.
+  EXPECT_NE(glsl.find("const uint tsl_fixedLights[2u] = uint[2u](3u, 1u);"), std::string::npos);
+  EXPECT_NE(glsl.find("uint tsl_lightCount() { return 2u; }"), std::string::npos);
+  EXPECT_EQ(glsl.find("tsl_grid.lightList"), std::string::npos);
+  size_t main = glsl.find("void main() {");
+  size_t firstIf = glsl.find("  if (", main);
+  for (const char* w : {"tsl_flr0 = tsl_lights[3u];", "tsl_flr1 = tsl_lights[1u];",
+                        "tsl_fw0_0 = tsl_uniforms[", "tsl_fw1_4 = tsl_uniforms["}) {
+    size_t at = glsl.find(w, main);
+    EXPECT_NE(at, std::string::npos) << w;
+    EXPECT_LT(at, firstIf) << w;
+  }
+  EXPECT_EQ(q.uniforms.lightWords, 5u);  // matrix, intensity, from
+}
+
 TEST_F(UniformPrologueGpu, EachLightInstanceGetsItsOwnValues) {
   const char* surface = R"(surface lit() {
   color c = 0;
@@ -225,10 +261,16 @@ TEST_F(UniformPrologueGpu, EachLightInstanceGetsItsOwnValues) {
     want[1] += std::sqrt(k);
     want[2] += 0.25;
   }
-  shade::ShadeResult r = shade::shade(ctx(), o);
-  ASSERT_TRUE(r.ok) << r.error;
-  for (int y = 0; y < r.height; y += 5)
-    for (int x = 0; x < r.width; x += 3)
-      for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(r.at("Ci", x, y, c), want[c], 1e-5) << x << "," << y << " channel " << c;
+  for (bool fixed : {true, false}) {
+    // The list fixed at link time (slots read at the top of the kernel), and read per grid
+    // (slots read by each call).
+    o.fixedLightList = fixed;
+    shade::ShadeResult r = shade::shade(ctx(), o);
+    ASSERT_TRUE(r.ok) << r.error;
+    for (int y = 0; y < r.height; y += 5)
+      for (int x = 0; x < r.width; x += 3)
+        for (int c = 0; c < 3; ++c)
+          EXPECT_NEAR(r.at("Ci", x, y, c), want[c], 1e-5)
+              << x << "," << y << " channel " << c << (fixed ? " fixed" : " per grid");
+  }
 }

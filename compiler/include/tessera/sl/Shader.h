@@ -168,6 +168,16 @@ struct GroupDesc {
   // (GroupUniforms, shading_abi.h). false: every point computes them (A/B, tests);
   // TESSERA_SL_HOIST=0 in the environment does the same.
   bool hoistUniforms = true;
+  // Set: every grid shaded with this group has exactly this light list (indices into the
+  // frame's TslLight lights[], in order) and the kernel ignores TslGrid.lightList. Its light
+  // loops then have a constant trip count and constant light indices, which lavapipe turns into
+  // scalar loads of the lights' prologue slots (per-lane loads otherwise: ~5x the shading time
+  // of the bench's plastic sphere). Unset: the list is read per grid.
+  struct FixedLight {
+    uint32_t instance = 0;  // index into lights[]
+    uint32_t type = 0;      // its TslLight.shaderType
+  };
+  std::optional<std::vector<FixedLight>> fixedLights;
 };
 
 // Returns the GLSL source of one compute kernel (local size TSL_MAX_GRID_POINTS, buffers and
