@@ -472,7 +472,11 @@ void Renderer::renderWorld(const state::World& world) {
             keyOf(g.displacementValues) + keyOf(g.surfaceValues) + keyOf(g.atmosphereValues));
         // Specialised on the primitive's light list, for the first few lists of these shaders.
         std::set<std::vector<uint32_t>>& lists = fixedListsOf[key];
-        if (on.size() <= kMaxFixedLights &&
+        static const bool fixedListsOff = [] {
+          const char* e = std::getenv("TESSERA_SL_FIXED_LIGHTS");  // "0": A/B, lists per grid
+          return e && std::string(e) == "0";
+        }();
+        if (!fixedListsOff && on.size() <= kMaxFixedLights &&
             (lists.count(on) || lists.size() < kMaxFixedLightLists)) {
           lists.insert(on);
           g.fixedLights.emplace();
