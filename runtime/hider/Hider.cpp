@@ -209,7 +209,16 @@ class HiderImpl final : public Hider {
                               rects,     offsets,   statsBuf,  slotRows};
       dispatch2D(*cmd, *setup_, sb, &sp, sizeof(sp), numSlots);
       cmd->endPass();
-      cmd->barrier();
+      ctx_.submit(*cmd);
+    }
+    uint32_t counters[kStatsBytes / 4];
+    ctx_.download(statsBuf, counters, kStatsBytes);
+    const bool anyTransparent = counters[4] != 0;
+    // Only transparent micropolygons are counted per pixel: without them the offsets stay
+    // zero (the scan of zeros) and the scan is skipped.
+    std::vector<uint32_t> rowStart(size_t(rh) + 1, 0u);
+    if (anyTransparent) {
+      auto cmd = ctx_.begin();
       cmd->beginPass("hide.scan");
       recordScan(*cmd, offsets, regionPixels + 1, scanSums);
       cmd->endPass();
@@ -217,12 +226,8 @@ class HiderImpl final : public Hider {
       vk::BufferRange rb[] = {offsets, rowOffsets};
       cmd->dispatch(*rowOffsets_, rb, &rp, sizeof(rp), ceilDiv(uint64_t(rh) + 1, 64));
       ctx_.submit(*cmd);
+      ctx_.download(rowOffsets, rowStart.data(), rowStart.size() * 4);
     }
-    std::vector<uint32_t> rowStart(size_t(rh) + 1);
-    ctx_.download(rowOffsets, rowStart.data(), rowStart.size() * 4);
-    uint32_t counters[kStatsBytes / 4];
-    ctx_.download(statsBuf, counters, kStatsBytes);
-    const bool anyTransparent = counters[4] != 0;
     stats_.micropolygons += counters[0];
     stats_.visibleMicropolygons += counters[1];
 
