@@ -457,38 +457,6 @@ class Gen {
       if (escapes(b.get(), depth + (loop ? 1 : 0))) return true;
     return escapes(s->init.get(), depth);
   }
-  // Values the same on every lane of the grid (conservatively): literals, uniform shader
-  // parameters that are not outputs, E, ncomps, time, dtime, and pure built-ins of those.
-  bool gridUniform(const Expr* e) const {
-    switch (e->kind) {
-      case ExprKind::Number:
-      case ExprKind::String:
-        return true;
-      case ExprKind::Ident: {
-        const VarDecl* v = e->var;
-        if (!v) return false;
-        if (v->role == VarRole::ShaderParam) return !v->declVarying && !v->output;
-        if (v->role == VarRole::Global && v->moduleScope)
-          return v->name == "E" || v->name == "ncomps" || v->name == "time" || v->name == "dtime";
-        return false;
-      }
-      case ExprKind::Call: {
-        if (e->func || e->builtin < 0) return false;
-        unsigned fl = builtinTable()[e->builtin].flags;
-        if (fl & (kVaryingResult | kLighting | kDeriv)) return false;
-        break;
-      }
-      case ExprKind::Assign:
-      case ExprKind::IncDec:
-        return false;
-      default:
-        break;
-    }
-    for (auto& a : e->args)
-      if (!gridUniform(a.get())) return false;
-    return true;
-  }
-
   // ---- Uniform prologue: what goes in, and how it is read back ----------------------------
   static bool prologueType(const Type& t) {
     return t.arraySize == 0 &&
@@ -497,10 +465,14 @@ class Gen {
   static uint32_t prologueWords(const Type& t) {
     return t.kind == TypeKind::Matrix ? 16 : t.isTriple() ? 3 : 1;
   }
-  // The same for every point of a grid (lights: of every grid) and computable without them:
-  // literals, uniform parameters read from the block (not bound to rows on this instance), E,
-  // ncomps, time, dtime, locals already in the prologue, and pure built-ins of those.
-  bool prologueValue(const Expr* e) const {
+  // Values the same on every lane of the grid (conservatively): literals, uniform shader
+  // parameters that are not outputs, E, ncomps, time, dtime, and pure built-ins of those.
+  bool gridUniform(const Expr* e) const { return sameOnGrid(e, false); }
+  // Those of them the prologue can compute (for a light: the same on every grid): parameters
+  // not bound to rows on this instance, locals already in the prologue, and built-ins without
+  // outputs or side effects.
+  bool prologueValue(const Expr* e) const { return sameOnGrid(e, true); }
+  bool sameOnGrid(const Expr* e, bool prologue) const {
     switch (e->kind) {
       case ExprKind::Number:
       case ExprKind::String:
@@ -509,17 +481,19 @@ class Gen {
         const VarDecl* v = e->var;
         if (!v) return false;
         if (v->role == VarRole::ShaderParam)
-          return !v->declVarying && !v->output && cur_->values &&
-                 !cur_->values->rows.count(v->name);
+          return !v->declVarying && !v->output &&
+                 (!prologue || (cur_->values && !cur_->values->rows.count(v->name)));
         if (v->role == VarRole::Global && v->moduleScope)
           return v->name == "E" || v->name == "ncomps" || v->name == "time" || v->name == "dtime";
-        return v->role == VarRole::Local && hoistedLocals_.count(v) > 0;
+        return prologue && v->role == VarRole::Local && hoistedLocals_.count(v) > 0;
       }
       case ExprKind::Call: {
-        if (e->func || e->builtin < 0 || e->type.kind == TypeKind::Void) return false;
+        if (e->func || e->builtin < 0) return false;
         const BuiltinOverload& o = builtinTable()[e->builtin];
-        if (o.flags &
-            (kVaryingResult | kDeriv | kLighting | kInIlluminance | kOutputFirst | kOutputLast))
+        if (o.flags & (kVaryingResult | kLighting | kDeriv)) return false;
+        if (!prologue) break;
+        if (e->type.kind == TypeKind::Void ||
+            (o.flags & (kInIlluminance | kOutputFirst | kOutputLast)))
           return false;
         static const std::set<std::string> pureSpecial = {"transform",  "vtransform", "ntransform",
                                                           "ctransform", "noise",      "pnoise",
@@ -534,7 +508,7 @@ class Gen {
         break;
     }
     for (auto& a : e->args)
-      if (!prologueValue(a.get())) return false;
+      if (!sameOnGrid(a.get(), prologue)) return false;
     return true;
   }
   // Worth a prologue slot: a call or a space transform somewhere inside (plain arithmetic on
