@@ -287,6 +287,29 @@ void Renderer::report(rib::Severity s, const rib::SourceLoc& loc, const std::str
   if (diagnostics_) diagnostics_(rib::Diagnostic{s, loc, msg});
 }
 
+size_t Renderer::flushPrintf(const vk::Buffer& messages, size_t capacityWords,
+                             const std::vector<std::string>& strings) {
+  uint32_t used = 0;
+  ctx_.download(messages, &used, sizeof used);
+  if (used == 0) return 0;
+  size_t n = std::min<size_t>(size_t(used) + 2, capacityWords);
+  std::vector<uint32_t> words(n);
+  ctx_.download(messages, words.data(), n * sizeof(uint32_t));
+  size_t lost = 0;
+  std::string text = sl::formatPrintfMessages(
+      words.data(), n,
+      [&](uint32_t id) { return id < strings.size() ? strings[id] : std::string(); }, &lost);
+  if (options_.printfOutput) {
+    options_.printfOutput(text);
+  } else {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+  }
+  const uint32_t zero = 0;
+  ctx_.upload(messages, &zero, sizeof zero);  // the next batch starts an empty buffer
+  return lost;
+}
+
 void Renderer::renderWorld(const state::World& world) {
   auto tFrame = Clock::now();
   FrameStats st;
@@ -623,7 +646,10 @@ void Renderer::renderWorld(const state::World& world) {
   for (const abi::TslLight& l : fr.lights) {
     lightW.w.insert(lightW.w.end(), {l.shaderType, l.params, l.flags, l.categories});
   }
-  msgW.w.assign(1024, 0);
+  // printf records (shading_abi.h): word 0 words used, word 1 capacity.
+  msgW.w.assign(std::max<uint32_t>(options_.printfWords, 2u), 0);
+  msgW.w[1] = uint32_t(msgW.w.size());
+  size_t printfLost = 0;
   vk::Buffer paramsBuf = fr.params.upload(ctx_, "params");
   vk::Buffer lightsBuf = lightW.upload(ctx_, "lights");
   vk::Buffer listsBuf = fr.lightLists.upload(ctx_, "lightLists");
@@ -770,6 +796,7 @@ void Renderer::renderWorld(const state::World& world) {
     ctx_.submit(*cl);
     st.hostMs["gpu wait"] += msSince(ts);
     for (const vk::PassTime& p : ctx_.takePassTimes()) st.gpuMs[p.name] += p.ms;
+    printfLost += flushPrintf(msgBuf, msgW.w.size(), fr.strings);
     st.grids += batchGrids.size();
     ++st.batches;
     if (options_.progress)
@@ -778,6 +805,10 @@ void Renderer::renderWorld(const state::World& world) {
 
   // ---- Resolve and displays ----
   t0 = Clock::now();
+  if (printfLost > 0)
+    report(rib::Severity::Warning, {world.sourceFile, 0},
+           "printf() output of this frame's shaders did not fit its buffer: " +
+               std::to_string(printfLost) + " words were lost");
   lastImage_ = hider->resolve();
   for (const vk::PassTime& p : ctx_.takePassTimes()) st.gpuMs[p.name] += p.ms;
   hider::HiderStats hs = hider->stats();

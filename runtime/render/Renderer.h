@@ -5,6 +5,7 @@
 // and writes the displays.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
@@ -25,6 +26,10 @@ struct RenderOptions {
   std::vector<std::string> standardShaderDirs;  // empty: defaultStandardShaderDirs()
   uint32_t maxBatchGrids = 4096;
   size_t maxBatchPointBytes = size_t(96) << 20;  // point blocks per batch (<= binding range)
+  // Shader printf() output, a batch at a time, in order per grid and point (null: stdout);
+  // printfWords: capacity of the messages buffer (records beyond it are lost, with a warning).
+  std::function<void(const std::string&)> printfOutput;
+  uint32_t printfWords = 1u << 18;
 };
 
 struct FrameStats {
@@ -53,6 +58,10 @@ class Renderer : public state::WorldRenderer {
  private:
   struct Frame;
   void report(rib::Severity s, const rib::SourceLoc& loc, const std::string& msg);
+  // Hands a submitted batch's printf() records to the printf output and empties the buffer;
+  // returns the words lost to a full buffer.
+  size_t flushPrintf(const vk::Buffer& messages, size_t capacityWords,
+                     const std::vector<std::string>& strings);
 
   vk::Context& ctx_;
   RenderOptions options_;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -20,6 +21,7 @@ using vk::testing::GpuTest;
 struct Rendered {
   hider::Image image;
   render::FrameStats stats;
+  std::string printed;  // shader printf() output
   float at(int x, int y, int c) const { return image.rgba[size_t(y * image.width + x) * 4 + c]; }
 };
 
@@ -43,6 +45,7 @@ class StringRender : public GpuTest {
     ro.writeDisplays = false;
     ro.standardShaderDirs = {TESSERA_TEST_SHADER_DIR};
     ro.shaderDirs = {dir_.string()};
+    ro.printfOutput = [&](const std::string& text) { out.printed += text; };
     auto sink = [&](const rib::Diagnostic& d) { ADD_FAILURE() << rib::formatDiagnostic(d); };
     render::Renderer renderer(vk::testing::gpuContext(), ro, sink);
     state::GraphicsState gs(&renderer, sink);
@@ -264,6 +267,33 @@ TEST_F(StringRender, LightListsBeyondTheFixedOnesAreReadPerGrid) {
     EXPECT_NEAR(r.at(16 * q + 8, 8, 0), want, 1e-5) << "quad " << q;
   }
   EXPECT_EQ(r.stats.groups, 5u);  // four fixed lists, one kernel reading the list per grid
+}
+
+TEST_F(StringRender, PrintfReachesTheRenderersOutputInPointOrder) {
+  // One 3 x 3 grid (ShadingRate 16 on an 8 x 8 image): nine lines, point by point, s along u.
+  writeShader("pr", R"(surface pr(float Kd = 0.25) {
+    printf("Kd=%.2f s=%.3f t=%.1f\n", Kd, s, t);
+    Ci = Kd;
+    Oi = 1;
+  })");
+  Rendered r = render(R"(
+    Format 8 8 1
+    Projection "orthographic"
+    ShadingRate 16
+    WorldBegin
+      Translate 0 0 5
+      Surface "pr" "Kd" [0.5]
+      Polygon "P" [-1 -1 0  1 -1 0  1 1 0  -1 1 0]
+    WorldEnd)");
+  ASSERT_EQ(r.stats.shadedPoints, 9u);
+  std::string want;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      char line[64];
+      std::snprintf(line, sizeof line, "Kd=0.50 s=%.3f t=%.1f\n", i * 0.5, j * 0.5);
+      want += line;
+    }
+  EXPECT_EQ(r.printed, want);
 }
 
 }  // namespace
