@@ -74,7 +74,11 @@ float filterWeight(float x, float y) {
 // One invocation filters a block of 2 x 2 output pixels: each sample of the block's footprint
 // is loaded and placed (jitter hash) once and weighted for the four outputs, instead of once
 // per output pixel (loads were half the pass on lavapipe).
-const uint BX = 2u, BY = 2u;
+#ifndef BLOCK_X
+#define BLOCK_X 2u
+#define BLOCK_Y 2u
+#endif
+const uint BX = BLOCK_X, BY = BLOCK_Y, BN = BLOCK_X * BLOCK_Y;
 
 void main() {
   uint blocksX = (pc.outW + BX - 1u) / BX;
@@ -87,21 +91,21 @@ void main() {
   uint sampleRow1 = pc.sampleRow0 + pc.outRows + 2u * pc.my;
   const uint xs = XS, ys = YS, spp = XS * YS;
   bool jitter = pc.jitter != 0u;
-  bool outValid[4];
-  for (uint k = 0u; k < 4u; ++k)
-    outValid[k] = ox0 + (k & 1u) < pc.outW && oy0 + (k >> 1u) < pc.outRow0 + pc.outRows;
+  bool outValid[BN];
+  for (uint k = 0u; k < BN; ++k)
+    outValid[k] = ox0 + k % BX < pc.outW && oy0 + k / BX < pc.outRow0 + pc.outRows;
   // Footprint of the block: region columns [col0 - mx, col0 + 1 + mx], rows likewise, cut to
   // the region and to the band's sample rows (only an output outside the image reaches out).
-  int qx0 = col0 - int(pc.mx), qx1 = min(col0 + 1 + int(pc.mx), int(pc.rw) - 1);
-  int qy0 = row0 - int(pc.my), qy1 = min(row0 + 1 + int(pc.my), int(sampleRow1) - 1);
+  int qx0 = col0 - int(pc.mx), qx1 = min(col0 + int(BX) - 1 + int(pc.mx), int(pc.rw) - 1);
+  int qy0 = row0 - int(pc.my), qy1 = min(row0 + int(BY) - 1 + int(pc.my), int(sampleRow1) - 1);
   // No hit and no transparent candidate in the footprint: the pixels are empty without
   // reading their samples.
   uint candidates = 0u;
   for (int qy = qy0; qy <= qy1; ++qy)
     for (int qx = qx0; qx <= qx1; ++qx) candidates |= pixelFlags[uint(qy) * pc.rw + uint(qx)];
-  vec4 sum[4];
-  float wsum[4];
-  for (uint k = 0u; k < 4u; ++k) {
+  vec4 sum[BN];
+  float wsum[BN];
+  for (uint k = 0u; k < BN; ++k) {
     sum[k] = vec4(0.0);
     wsum[k] = 0.0;
   }
@@ -112,11 +116,11 @@ void main() {
       // every block: uniform).
       float dy = float(qy - row0);
       int sy0 = max(0, int(floor((0.5 - dy - hy) * float(ys))));
-      int sy1 = min(int(ys) - 1, int(floor((1.5 - dy + hy) * float(ys))));
+      int sy1 = min(int(ys) - 1, int(floor((float(BY) - 0.5 - dy + hy) * float(ys))));
       for (int qx = qx0; qx <= qx1; ++qx) {
         float dx = float(qx - col0);
         int sx0 = max(0, int(floor((0.5 - dx - hx) * float(xs))));
-        int sx1 = min(int(xs) - 1, int(floor((1.5 - dx + hx) * float(xs))));
+        int sx1 = min(int(xs) - 1, int(floor((float(BX) - 0.5 - dx + hx) * float(xs))));
         uint ph = hidePixelHash(pc.rx0 + qx, pc.ry0 + qy, pc.seed);
         uint base = ((uint(qy) - pc.sampleRow0) * pc.rw + uint(qx)) * spp;
         // Pixel corner relative to the centre of the block's first output pixel.
@@ -125,13 +129,21 @@ void main() {
           for (int sx = sx0; sx <= sx1; ++sx) {
             uint s = uint(sy) * xs + uint(sx);
             vec2 d = rel + hideSampleOffset(ph, s, uint(sx), uint(sy), xs, ys, jitter);
-            bool inX0 = abs(d.x) <= hx, inX1 = abs(d.x - 1.0) <= hx;
-            bool inY0 = abs(d.y) <= hy, inY1 = abs(d.y - 1.0) <= hy;
-            if (!((inX0 || inX1) && (inY0 || inY1))) continue;
+            bool inX[BX], inY[BY];
+            bool anyX = false, anyY = false;
+            for (uint i = 0u; i < BX; ++i) {
+              inX[i] = abs(d.x - float(i)) <= hx;
+              anyX = anyX || inX[i];
+            }
+            for (uint i = 0u; i < BY; ++i) {
+              inY[i] = abs(d.y - float(i)) <= hy;
+              anyY = anyY || inY[i];
+            }
+            if (!(anyX && anyY)) continue;
             vec4 c = sampleColor[base + s];
-            for (uint k = 0u; k < 4u; ++k) {
-              vec2 dk = d - vec2(k & 1u, k >> 1u);
-              if (((k & 1u) == 0u ? inX0 : inX1) && ((k >> 1u) == 0u ? inY0 : inY1)) {
+            for (uint k = 0u; k < BN; ++k) {
+              vec2 dk = d - vec2(k % BX, k / BX);
+              if (inX[k % BX] && inY[k / BX]) {
                 float w = filterWeight(dk.x, dk.y);
                 sum[k] += w * c;
                 wsum[k] += w;
@@ -141,13 +153,13 @@ void main() {
       }
     }
   }
-  for (uint k = 0u; k < 4u; ++k) {
+  for (uint k = 0u; k < BN; ++k) {
     if (!outValid[k]) continue;
-    uint ox = ox0 + (k & 1u), oy = oy0 + (k >> 1u);
+    uint ox = ox0 + k % BX, oy = oy0 + k / BX;
     // Depth: the nearest sample of the pixel itself.
     float depth = uintBitsToFloat(0x7F800000u);
     if (candidates != 0u) {
-      uint own = ((uint(row0) + (k >> 1u) - pc.sampleRow0) * pc.rw + uint(col0) + (k & 1u)) * spp;
+      uint own = ((uint(row0) + k / BX - pc.sampleRow0) * pc.rw + uint(col0) + k % BX) * spp;
       for (uint s = 0u; s < spp; ++s)
         depth = min(depth, hideDepthFromKey(uint(keys[own + s] >> 32)));
     }

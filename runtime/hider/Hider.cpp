@@ -67,6 +67,9 @@ struct FilterPush {
 };
 
 constexpr size_t kStatsBytes = 32;
+// Output pixels per filter invocation (kernels/filter/filter.comp): each sample of the
+// block's footprint is loaded and placed once for all of them.
+constexpr uint32_t kFilterBlockX = 2, kFilterBlockY = 2;
 
 uint32_t ceilDiv(uint64_t a, uint64_t b) {
   return uint32_t((a + b - 1) / b);
@@ -125,7 +128,9 @@ class HiderImpl final : public Hider {
     filter_ = kernel(ctx_, "filter/filter.comp",
                      "#define FILTER " + std::to_string(filterId_) + "\n#define XS " +
                          std::to_string(opt_.xsamples) + "u\n#define YS " +
-                         std::to_string(opt_.ysamples) + "u\n",
+                         std::to_string(opt_.ysamples) + "u\n#define BLOCK_X " +
+                         std::to_string(kFilterBlockX) + "u\n#define BLOCK_Y " +
+                         std::to_string(kFilterBlockY) + "u\n",
                      5, sizeof(FilterPush));
     maxBinding_ = ctx_.maxStorageBufferRange();
     maxSlots_ = uint32_t(std::min<size_t>(maxBinding_ / (kPoolVerts * kVertexBytes[0]),
@@ -426,7 +431,9 @@ class HiderImpl final : public Hider {
                     opt_.jitter ? 1u : 0u};
       vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, pixelFlags};
       dispatch2D(*cmd, *filter_, fb, &fp, sizeof(fp),
-                 ceilDiv(uint64_t(ceilDiv(b.out1 - b.out0, 2)) * ceilDiv(image.width, 2), 64));
+                 ceilDiv(uint64_t(ceilDiv(b.out1 - b.out0, kFilterBlockY)) *
+                             ceilDiv(image.width, kFilterBlockX),
+                         64));
       cmd->endPass();
       cmd->barrier();
       if (opt_.progress) {  // one submission per band, so progress follows the GPU
