@@ -1901,7 +1901,7 @@ class Gen {
            ";\n"
            "  tsl_messages[at + 1u] = fmt;\n"
            "  tsl_messages[at + 2u] = tsl_grid.primitive;\n"
-           "  tsl_messages[at + 3u] = tsl_k;\n" +
+           "  tsl_messages[at + 3u] = ((tsl_pc.firstGrid + gl_WorkGroupID.x) << 8u) | tsl_k;\n" +
            stores + "}\n";
     }
     if (needSplineBasis_) {

@@ -470,7 +470,7 @@ std::string formatPrintfMessages(const uint32_t* words, size_t count,
   size_t used = words[0], cap = std::min<size_t>(words[1], count);
   if (lost && used + 2 > cap) *lost = used + 2 - cap;
   struct Rec {
-    uint32_t prim, point;
+    uint32_t prim, point;  // point: (grid index << 8) | point within the grid
     size_t at, order;
   };
   std::vector<Rec> recs;

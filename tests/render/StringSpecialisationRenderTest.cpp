@@ -3,6 +3,7 @@
 // with the value folded), and so do light instances of one light shader.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -294,6 +295,29 @@ TEST_F(StringRender, PrintfReachesTheRenderersOutputInPointOrder) {
       want += line;
     }
   EXPECT_EQ(r.printed, want);
+}
+
+TEST_F(StringRender, PrintfOfAPrimitiveSplitIntoGridsIsTheSameEveryRun) {
+  // Records arrive in whatever order the GPU's atomics give; the output is sorted by
+  // primitive, grid and point, so it is the same text every time.
+  writeShader("pr2", R"(surface pr2() {
+    printf("%.4f %.4f\n", u, v);
+    Ci = 1;
+    Oi = 1;
+  })");
+  const char* rib = R"(
+    Format 64 64 1
+    Projection "orthographic"
+    ShadingRate 1
+    WorldBegin
+      Translate 0 0 5
+      Surface "pr2"
+      Polygon "P" [-1 -1 0  1 -1 0  1 1 0  -1 1 0]
+    WorldEnd)";
+  Rendered a = render(rib), b = render(rib);
+  ASSERT_GT(a.stats.grids, 4u);
+  EXPECT_EQ(size_t(std::count(a.printed.begin(), a.printed.end(), '\n')), a.stats.shadedPoints);
+  EXPECT_EQ(a.printed, b.printed);
 }
 
 }  // namespace

@@ -77,7 +77,9 @@
  *     frame (options), so the block belongs to the primitive, not the shader instance.
  *   - messages[] (printf): word 0 = words used (the runtime zeroes it before the dispatch),
  *     word 1 = capacity in words of the whole buffer; records from word 2 on, each
- *     [words in the record, format string id, grid.primitive, point k, argument words...]
+ *     [words in the record, format string id, grid.primitive, (grid index << 8) | point k,
+ *     argument words...] (grid index: pc.firstGrid + workgroup, so a primitive's grids keep
+ *     their order)
  *     (float: 1 word, triple 3, matrix 16, string 1 id). A record that does not fit is
  *     dropped (word 0 still counts it). tessera::sl::formatPrintfMessages() decodes it.
  */

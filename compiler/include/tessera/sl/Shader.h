@@ -252,7 +252,7 @@ std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
 
 // printf() output of a shading dispatch: decodes the records of the messages buffer
 // (binding 7, layout in shading_abi.h) into text, one record after the other, sorted by
-// (primitive, point) and in program order within a point. `stringOf` gives the text of an
+// (primitive, grid, point) and in program order within a point. `stringOf` gives the text of an
 // interned id (format strings and %s arguments). *lost (when given) receives the number of
 // words that did not fit into the buffer.
 std::string formatPrintfMessages(const uint32_t* words, size_t count,
