@@ -2201,19 +2201,35 @@ class Gen {
          "  bool savedLit = tsl_lit;\n"
          "  bool lit = false;\n";
     // A light of the fixed list: its slot was read at the top of the kernel (lightPreload()).
-    if (g_.fixedLights && lightWords_ > 0)
-      for (size_t j = 0; j < g_.fixedLights->size(); ++j) {
-        const GroupDesc::FixedLight& fl = (*g_.fixedLights)[j];
-        if (fl.type >= g_.lights.size()) continue;
-        s += "  " + std::string(j ? "else " : "") + "if (li == " + u32(fl.instance) + ") {\n";
-        s += "    tsl_shaderMat = " + preloadWord(j, 0) + ";\n";
-        for (const SlotVar& v : lightSlots_[int(fl.type)])
-          s += "    " + v.lhs + " = " +
-               slotRead(
-                   v.type, [&](uint32_t k) { return preloadWord(j, k); }, v.offset) +
-               ";\n";
-        s += "    lit = " + g_.lights[fl.type]->module->shader->glsl + "(lt.params);\n  } ";
+    // One call per light type (the light's code once per loop), its words chosen among the
+    // list's instances of that type. The conditions test li, not the type: where the driver
+    // unrolls a light loop, li is a constant in each copy and only that light's code remains.
+    if (g_.fixedLights && lightWords_ > 0) {
+      bool first = true;
+      for (size_t t = 0; t < g_.lights.size(); ++t) {
+        std::vector<size_t> entries;
+        for (size_t j = 0; j < g_.fixedLights->size(); ++j)
+          if ((*g_.fixedLights)[j].type == t) entries.push_back(j);
+        if (entries.empty()) continue;
+        std::string cond;
+        for (size_t e : entries)
+          cond += (cond.empty() ? "" : " || ") + std::string("li == ") +
+                  u32((*g_.fixedLights)[e].instance);
+        s += std::string(first ? "  " : "  else ") + "if (" + cond + ") {\n";
+        first = false;
+        auto word = [&](uint32_t k) {
+          std::string w = preloadWord(entries.back(), k);
+          for (size_t e = entries.size() - 1; e-- > 0;)
+            w = "(li == " + u32((*g_.fixedLights)[entries[e]].instance) + " ? " +
+                preloadWord(entries[e], k) + " : " + w + ")";
+          return w;
+        };
+        s += "    tsl_shaderMat = " + word(0) + ";\n";
+        for (const SlotVar& v : lightSlots_[int(t)])
+          s += "    " + v.lhs + " = " + slotRead(v.type, word, v.offset) + ";\n";
+        s += "    lit = " + g_.lights[t]->module->shader->glsl + "(lt.params);\n  }\n";
       }
+    }
     bool anyFixed = g_.fixedLights && lightWords_ > 0 && !g_.fixedLights->empty();
     // A fixed list's grids call no other light: the general dispatch is only for other groups.
     if (anyFixed) {

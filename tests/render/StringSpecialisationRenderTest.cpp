@@ -2,6 +2,7 @@
 // in a string parameter that a string operation reads get their own shading groups (kernels
 // with the value folded), and so do light instances of one light shader.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -30,7 +31,10 @@ class StringRender : public GpuTest {
  protected:
   void SetUp() override {
     GpuTest::SetUp();
-    dir_ = std::filesystem::temp_directory_path() / "tessera_string_render_test";
+    // One folder per process: ctest runs this binary's tests side by side, and TearDown
+    // removes the folder (a shared one lost its shaders to the other test's TearDown).
+    dir_ = std::filesystem::temp_directory_path() /
+           ("tessera_string_render_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override {
