@@ -122,6 +122,15 @@ class HiderImpl final : public Hider {
                                std::to_string(spp) + "u\n#define MASK_WORDS " +
                                std::to_string((spp + 31) / 32) + "u\n#define WORD_SAMPLES " +
                                std::to_string(std::min(spp, 32)) + "u\n";
+    // The opaque raster and the sample keys use 64-bit atomics and subgroup arithmetic; every
+    // device Tessera targets has them (lavapipe, Vulkan 1.2 GPUs), but say so instead of
+    // failing inside the driver where one does not.
+    if (!ctx_.hasInt64Atomics() || !ctx_.hasSubgroupArithmetic())
+      throw vk::Error("hider: the device \"" + ctx_.deviceName() + "\" lacks " +
+                      (!ctx_.hasInt64Atomics() ? "64-bit buffer atomics (shaderInt64, "
+                                                 "shaderBufferInt64Atomics)"
+                                               : "subgroup arithmetic in compute shaders") +
+                      ", which the hider needs");
     raster_ = kernel(ctx_, "hide/raster.comp", strata, 13, sizeof(RasterPush));
     resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 7, sizeof(ResolvePush));
     resolveArgs_ = kernel(ctx_, "hide/resolve_args.comp", "", 1, sizeof(ScanPush));

@@ -238,6 +238,8 @@ class ContextImpl final : public Context {
   std::string deviceName() const override { return properties_.deviceName; }
   bool isSoftware() const override { return properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU; }
   uint32_t subgroupSize() const override { return subgroupSize_; }
+  bool hasInt64Atomics() const override { return int64Atomics_; }
+  bool hasSubgroupArithmetic() const override { return subgroupArithmetic_; }
 
   Buffer createBuffer(size_t bytes, const char* debugName) override;
   void upload(const Buffer& dst, const void* data, size_t bytes, size_t dstOffset) override;
@@ -321,6 +323,7 @@ class ContextImpl final : public Context {
   VkQueue queue_ = VK_NULL_HANDLE;
   uint32_t queueFamily_ = 0;
   uint32_t subgroupSize_ = 1;
+  bool int64Atomics_ = false, subgroupArithmetic_ = false;
   VkDeviceSize maxAllocationBytes_ = ~VkDeviceSize(0);
   uint64_t timestampMask_ = 0;
   double timestampPeriodNs_ = 1.0;
@@ -686,6 +689,7 @@ void ContextImpl::createDevice() {
     k12.storageBuffer8BitAccess = f12.storageBuffer8BitAccess;
     k12.uniformAndStorageBuffer8BitAccess = f12.uniformAndStorageBuffer8BitAccess;
     k12.shaderBufferInt64Atomics = f12.shaderBufferInt64Atomics;
+    int64Atomics_ = sc.shaderInt64 && f12.shaderBufferInt64Atomics;
     k12.shaderSharedInt64Atomics = f12.shaderSharedInt64Atomics;
     k12.shaderFloat16 = f12.shaderFloat16;
     k12.shaderInt8 = f12.shaderInt8;
@@ -736,6 +740,8 @@ void ContextImpl::createDevice() {
   props2.pNext = &subgroup;
   vkGetPhysicalDeviceProperties2(physical_, &props2);
   subgroupSize_ = std::max(1u, subgroup.subgroupSize);
+  subgroupArithmetic_ = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) != 0 &&
+                        (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT) != 0;
   maxAllocationBytes_ = maintenance3.maxMemoryAllocationSize ? maintenance3.maxMemoryAllocationSize
                                                              : ~VkDeviceSize(0);
 }

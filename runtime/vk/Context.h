@@ -147,6 +147,10 @@ class Context {
   virtual std::string deviceName() const = 0;
   virtual bool isSoftware() const = 0;  // lavapipe / CPU device
   virtual uint32_t subgroupSize() const = 0;
+  // Device features kernels may rely on, as enabled: 64-bit integers with buffer atomics
+  // (shaderInt64 + shaderBufferInt64Atomics), subgroup arithmetic in compute shaders.
+  virtual bool hasInt64Atomics() const = 0;
+  virtual bool hasSubgroupArithmetic() const = 0;
 
   virtual Buffer createBuffer(size_t bytes, const char* debugName = nullptr) = 0;
   // Synchronous transfers through staging memory (or a direct map on host-visible memory).

@@ -49,6 +49,45 @@ TEST_F(GpuTest, DeviceIsReported) {
   EXPECT_GE(ctx().maxWorkGroupCount(0), 65535u);
 }
 
+TEST_F(GpuTest, FeaturesTheHiderNeedsAreReportedAndWork) {
+  // Every device Tessera runs on (lavapipe here) has them; the hider refuses devices without.
+  ASSERT_TRUE(ctx().hasInt64Atomics());
+  ASSERT_TRUE(ctx().hasSubgroupArithmetic());
+  // And they really are enabled: a kernel using both builds and computes.
+  const char* src = R"(#version 450
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) buffer B { uint64_t m[]; };
+void main() {
+  uint k = gl_LocalInvocationID.x;
+  uint s = subgroupAdd(1u);  // the subgroup size
+  atomicMin(m[0], (uint64_t(100u - k) << 32) | uint64_t(s));
+}
+)";
+  vk::Buffer b = ctx().createBuffer(8, "int64");
+  const uint64_t init = ~uint64_t(0);
+  ctx().upload(b, &init, 8);
+  vk::PipelineDesc pd;
+  pd.name = "int64";
+  spirv::GlslOptions go;
+  go.useCache = false;
+  spirv::GlslResult r = spirv::compileCompute(src, go);
+  ASSERT_TRUE(r.ok) << r.log;
+  pd.spirv = r.spirv;
+  pd.numBuffers = 1;
+  auto p = ctx().pipeline(pd);
+  auto cl = ctx().begin();
+  vk::BufferRange br[] = {b};
+  cl->dispatch(*p, br, nullptr, 0, 1);
+  ctx().submit(*cl);
+  uint64_t got = 0;
+  ctx().download(b, &got, 8);
+  EXPECT_EQ(got >> 32, 100u - 63u);
+  EXPECT_EQ(uint32_t(got), ctx().subgroupSize());
+}
+
 TEST_F(GpuTest, UploadDownloadRoundTripSizesAndOffsets) {
   for (size_t size : {size_t(1), size_t(3), size_t(4), size_t(255), size_t(4096),
                       size_t(1 << 20) + 7, size_t(40) << 20}) {
