@@ -82,8 +82,10 @@ struct Group {
 };
 
 // Light lists a combination of shaders may be specialised on (one kernel each); primitives
-// with further lists share a kernel that reads the list per grid.
-constexpr size_t kMaxFixedLightLists = 4;
+// with further lists share a kernel that reads the list per grid. Kept small: with light
+// linking every list would be a kernel of its own, and lavapipe builds each one on every run
+// (~35 ms for the bench's plastic group), so at most three kernels per set of shaders.
+constexpr size_t kMaxFixedLightLists = 2;
 // Longer lists are read per grid: the fixed path inlines each light of the list.
 constexpr size_t kMaxFixedLights = 8;
 

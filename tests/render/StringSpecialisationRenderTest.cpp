@@ -228,8 +228,8 @@ TEST_F(StringRender, UniformPrologueValuesArePerPrimitiveAndPerLightInstance) {
 }
 
 TEST_F(StringRender, LightListsBeyondTheFixedOnesAreReadPerGrid) {
-  // Six quads with six different light lists: the first four lists get kernels of their own
-  // (the list fixed at link time), the last two share one that reads each grid's list.
+  // Six quads with six different light lists: the first two lists get kernels of their own
+  // (the list fixed at link time), the other four share one that reads each grid's list.
   writeShader("lsum", R"(surface lsum() {
     color sum = 0;
     illuminance(P) { sum += Cl; }
@@ -271,7 +271,7 @@ TEST_F(StringRender, LightListsBeyondTheFixedOnesAreReadPerGrid) {
       if ((on[q] >> l) & 1) want += double(in[l]) * std::cos(double(an[l]));
     EXPECT_NEAR(r.at(16 * q + 8, 8, 0), want, 1e-5) << "quad " << q;
   }
-  EXPECT_EQ(r.stats.groups, 5u);  // four fixed lists, one kernel reading the list per grid
+  EXPECT_EQ(r.stats.groups, 3u);  // two fixed lists, one kernel reading the list per grid
 }
 
 TEST_F(StringRender, PrintfReachesTheRenderersOutputInPointOrder) {
