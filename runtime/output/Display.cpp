@@ -15,6 +15,7 @@
 #include <future>
 #include <map>
 #include <mutex>
+#include <type_traits>
 
 #include "runtime/output/DisplayModule.h"
 
@@ -251,7 +252,6 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
   out.quantized = colour ? colorQ.one != 0 : depthQ.one != 0;
   const size_t n = size_t(image.width) * image.height;
   const size_t nc = out.channels.size();
-  out.values.resize(n * nc);
   const float gain = spec.exposure.gain;
   const float invGamma = spec.exposure.gamma > 0 ? 1.0f / spec.exposure.gamma : 1.0f;
   const bool exposure = gain != 1.0f || invGamma != 1.0f;
@@ -261,25 +261,37 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
     float x = q.one * v + (q.dither != 0 ? q.dither * ditherNoise(seedv, pixel, ch) : 0.0f);
     return std::clamp(std::round(x), q.min, q.max);
   };
-  // One pass over pixels (not samples): exposure, then quantize, per channel.
-  for (size_t p = 0; p < n; ++p) {
-    float* o = &out.values[p * nc];
-    const float* c = &image.rgba[p * 4];
-    uint32_t pid = uint32_t(p);
-    size_t k = 0;
-    if (r) {
-      for (int i = 0; i < 3; ++i) {
-        float v = c[i];
-        if (exposure) v = std::pow(std::max(0.0f, gain * v), invGamma);
-        o[k] = quant(v, colorQ, seed, pid, uint32_t(i));
-        ++k;
+  // One pass over pixels (not samples): exposure, then quantize, per channel, straight into
+  // the file's type for 8 bits (a float copy of a 1080p image is 33 MB of fresh memory).
+  auto fill = [&](auto* dst) {
+    using T = std::remove_pointer_t<decltype(dst)>;
+    for (size_t p = 0; p < n; ++p) {
+      T* o = dst + p * nc;
+      const float* c = &image.rgba[p * 4];
+      uint32_t pid = uint32_t(p);
+      size_t k = 0;
+      if (r) {
+        for (int i = 0; i < 3; ++i) {
+          float v = c[i];
+          if (exposure) v = std::pow(std::max(0.0f, gain * v), invGamma);
+          o[k] = T(quant(v, colorQ, seed, pid, uint32_t(i)));
+          ++k;
+        }
+      }
+      if (a) o[k++] = T(quant(c[3], colorQ, seed, pid, 3));
+      if (z) {
+        float d = image.z[p];
+        o[k++] =
+            T(depthQ.one == 0 ? d : quant(std::isinf(d) ? depthQ.max : d, depthQ, seed, pid, 4));
       }
     }
-    if (a) o[k++] = quant(c[3], colorQ, seed, pid, 3);
-    if (z) {
-      float d = image.z[p];
-      o[k++] = depthQ.one == 0 ? d : quant(std::isinf(d) ? depthQ.max : d, depthQ, seed, pid, 4);
-    }
+  };
+  if (bits == 8) {
+    out.bytes.resize(n * nc);
+    fill(out.bytes.data());
+  } else {
+    out.values.resize(n * nc);
+    fill(out.values.data());
   }
   return out;
 }
@@ -351,12 +363,10 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
   for (const std::string& c : data.channels) names.push_back(c.c_str());
   // Quantized values are integers already: hand them over in the file's own type, so the
   // writer does no scaling or rounding of its own.
-  std::vector<uint8_t> u8;
   std::vector<uint16_t> u16;
   const void* pixels = data.values.data();
   if (data.bits == 8) {
-    u8.assign(data.values.begin(), data.values.end());
-    pixels = u8.data();
+    pixels = data.bytes.data();
   } else if (data.bits == 16) {
     u16.assign(data.values.begin(), data.values.end());
     pixels = u16.data();

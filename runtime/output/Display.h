@@ -89,13 +89,14 @@ void setDisplaySearchPath(std::vector<std::string> dirs);
 // The module for `type` on the display search path; "" when there is none.
 std::string findDisplayModule(const std::string& type);
 
-// The channel values that would be written, before type conversion (tests, imagers):
-// width*height*channels floats, quantized values as floats.
+// The channel values that would be written (tests, imagers): width*height*channels values,
+// as bytes for 8-bit files (bytes), else as floats (values; quantized values as floats).
 struct PixelData {
   std::vector<std::string> channels;  // "R", "G", "B", "A", "Z"
-  std::vector<float> values;
-  bool quantized = false;  // colour/alpha channels hold integers
-  int bits = 32;           // 8, 16 or 32 (float)
+  std::vector<float> values;          // bits 16 and 32
+  std::vector<uint8_t> bytes;         // bits 8: what the file holds, no float copy
+  bool quantized = false;             // colour/alpha channels hold integers
+  int bits = 32;                      // 8, 16 or 32 (float)
 };
 PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
                   std::vector<std::string>* warnings = nullptr);
