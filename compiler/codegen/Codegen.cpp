@@ -248,7 +248,6 @@ class Gen {
     uint32_t offset;  // word in the slot
   };
   int curLight_ = -1;                               // index in g_.lights being generated
-  std::set<int> slotLights_;                        // light types read from their slots
   std::map<int, std::vector<SlotVar>> lightSlots_;  // per light type with a slot
   std::string guard() const {
     if (masks_.empty()) return "true";
@@ -348,11 +347,10 @@ class Gen {
       if (kind_ != ShaderKind::Light) body += ind() + "tsl_shaderMat = tsl_params[tsl_pb];\n";
       uniformValues_.clear();
       hoistedLocals_.clear();
-      paramSlots_.clear();
+      paramSlotVars_ = 0;
       memberWords_ = 0;
       bool hoist = g_.hoistUniforms && cur_->values != nullptr;
       if (hoist && kind_ == ShaderKind::Light) {
-        slotLights_.insert(curLight_);
         memberWords_ = 1;  // word 0: the instance's "shader" matrix (tsl_callLight)
         body += lightParamLoads(f);
       } else {
@@ -369,11 +367,7 @@ class Gen {
         // The generic caller's copy of the slot into the light's globals.
         out += "void " + f->glsl + "_load(uint tsl_ub) {\n";
         for (const SlotVar& v : lightSlots_[curLight_])
-          out += "  " + v.lhs + " = " +
-                 slotRead(
-                     v.type, [](uint32_t k) { return "tsl_uniforms[tsl_ub + " + u32(k) + "]"; },
-                     v.offset) +
-                 ";\n";
+          out += "  " + v.lhs + " = " + slotRead(v.type, uniformWord, v.offset) + ";\n";
         out += "}\n";
       }
       if (kind_ == ShaderKind::Light)
@@ -582,7 +576,7 @@ class Gen {
       lightSlots_[curLight_].push_back({g, t, off});
       return g;
     }
-    return uniformLoad(t, off);
+    return slotRead(t, uniformWord, off);
   }
   // The GLSL value of type t (float, triple, matrix, string) in the slot words from `off`;
   // word(k) is the uint expression of word k.
@@ -601,23 +595,17 @@ class Gen {
     return kind_ == ShaderKind::Light ? "tsl_luBase + tsl_curLight * TSL_LIGHT_UNIFORM_WORDS"
                                       : "tsl_gu";
   }
-  static std::string uniformLoad(const Type& t, uint32_t off) {
-    auto w = [&](int i) {
-      return "uintBitsToFloat(tsl_uniforms[tsl_ub + " + u32(off + uint32_t(i)) + "])";
-    };
-    if (t.kind == TypeKind::Float) return w(0);
-    if (t.isTriple()) return "vec3(" + w(0) + ", " + w(1) + ", " + w(2) + ")";
-    std::string m = "mat4(";
-    for (int i = 0; i < 16; ++i) m += (i ? ", " : "") + w(i);
-    return m + ")";
-  }
+  // Word k of the shader's slot (tsl_ub, see uniformBase()).
+  static std::string uniformWord(uint32_t k) { return "tsl_uniforms[tsl_ub + " + u32(k) + "]"; }
   static std::string uniformStore(const Type& t, uint32_t off, const std::string& v) {
     std::string s;
     auto w = [&](int i, const std::string& x) {
       s +=
           "  tsl_uniforms[tsl_ub + " + u32(off + uint32_t(i)) + "] = floatBitsToUint(" + x + ");\n";
     };
-    if (t.kind == TypeKind::Float) {
+    if (t.kind == TypeKind::String) {
+      s += "  tsl_uniforms[tsl_ub + " + u32(off) + "] = " + v + ";\n";
+    } else if (t.kind == TypeKind::Float) {
       w(0, v);
     } else if (t.isTriple()) {
       for (int i = 0; i < 3; ++i) w(i, v + "[" + std::to_string(i) + "]");
@@ -628,14 +616,8 @@ class Gen {
     return s;
   }
   // A light's parameters live in its light instance's slot (the prologue decodes them once per
-  // light instance): with the light list fixed, the slot's address is a compile-time function
-  // of push constants, which lavapipe reads as one scalar load instead of a per-lane loop.
-  struct ParamSlot {
-    const VarDecl* var;
-    uint32_t offset;
-    int count;  // elements
-  };
-  std::vector<ParamSlot> paramSlots_;  // of the light being generated
+  // light instance): the first paramSlotVars_ entries of its lightSlots_, before its values.
+  size_t paramSlotVars_ = 0;
   std::string lightParamLoads(FuncDecl* f) {
     std::string out;
     for (VarDecl* v : f->formals) {
@@ -655,12 +637,11 @@ class Gen {
         for (int e = 0; e < n; ++e) out += ind() + lhs(e) + " = " + flt(floats[size_t(e)]) + ";\n";
         continue;
       }
-      ParamSlot slot{v, memberWords_, n};
-      uint32_t per = prologueWords(el);
-      memberWords_ += per * uint32_t(n);
-      paramSlots_.push_back(slot);
-      for (int e = 0; e < n; ++e)
-        lightSlots_[curLight_].push_back({lhs(e), el, slot.offset + uint32_t(e) * per});
+      for (int e = 0; e < n; ++e) {
+        lightSlots_[curLight_].push_back({lhs(e), el, memberWords_});
+        memberWords_ += prologueWords(el);
+        ++paramSlotVars_;
+      }
     }
     return out;
   }
@@ -668,23 +649,17 @@ class Gen {
   // `void <shader>_uniforms(uint tsl_pb)`: the shader's parameters, then its prologue values in
   // program order (a value may use the locals before it), each stored in its slot.
   std::string uniformPrologue(FuncDecl* f) {
-    if (uniformValues_.empty() && paramSlots_.empty()) return "";
+    if (uniformValues_.empty() && paramSlotVars_ == 0) return "";
     prologues_.insert(f->glsl);
     indent_ = 1;
     std::string s = "void " + f->glsl + "_uniforms(uint tsl_pb) {\n";
     if (kind_ != ShaderKind::Light) s += "  tsl_shaderMat = tsl_params[tsl_pb];\n";
     s += "  uint tsl_ub = " + uniformBase() + ";\n";
     s += paramLoads(f);
-    for (const ParamSlot& p : paramSlots_)
-      for (int e = 0; e < p.count; ++e) {
-        std::string v =
-            p.var->type.arraySize > 0 ? p.var->glsl + "[" + std::to_string(e) + "]" : p.var->glsl;
-        uint32_t off = p.offset + uint32_t(e) * prologueWords(p.var->type.element());
-        if (p.var->type.element().kind == TypeKind::String)
-          s += "  tsl_uniforms[tsl_ub + " + u32(off) + "] = " + v + ";\n";
-        else
-          s += uniformStore(p.var->type.element(), off, v);
-      }
+    for (size_t i = 0; i < paramSlotVars_; ++i) {
+      const SlotVar& v = lightSlots_[curLight_][i];
+      s += uniformStore(v.type, v.offset, v.lhs);
+    }
     std::set<const VarDecl*> declared;
     for (const UniformValue& u : uniformValues_) {
       std::string name;
@@ -2123,8 +2098,7 @@ class Gen {
   }
   uint32_t slotWordsOf(int type) {
     uint32_t n = 1;
-    for (const SlotVar& v : lightSlots_[type])
-      n = std::max(n, v.offset + (v.type.kind == TypeKind::String ? 1u : prologueWords(v.type)));
+    for (const SlotVar& v : lightSlots_[type]) n = std::max(n, v.offset + prologueWords(v.type));
     return n;
   }
   std::string lightRecords() {
@@ -2138,8 +2112,6 @@ class Gen {
   std::string lightPreload() {
     if (!lightsLinked_ || !g_.fixedLights || g_.fixedLights->empty()) return "";
     std::string s;
-    if (lightWords_ > 0)
-      s += "  uint tsl_fwBase = tsl_pc.uniformBase + tsl_pc.numGrids * TSL_GRID_UNIFORM_WORDS;\n";
     for (size_t j = 0; j < g_.fixedLights->size(); ++j) {
       const GroupDesc::FixedLight& fl = (*g_.fixedLights)[j];
       moduleVars_.push_back("TslLight tsl_flr" + std::to_string(j) + ";\n");
@@ -2148,7 +2120,7 @@ class Gen {
       uint32_t words = slotWordsOf(int(fl.type));
       for (uint32_t k = 0; k < words; ++k) {
         moduleVars_.push_back("uint " + preloadWord(j, k) + ";\n");
-        s += "  " + preloadWord(j, k) + " = tsl_uniforms[tsl_fwBase + " + u32(fl.instance) +
+        s += "  " + preloadWord(j, k) + " = tsl_uniforms[tsl_luBase + " + u32(fl.instance) +
              " * TSL_LIGHT_UNIFORM_WORDS + " + u32(k) + "];\n";
       }
     }
@@ -2415,7 +2387,6 @@ class Gen {
         "    tsl_shaderMat = TSL_MATRIX_IDENTITY;\n    tsl_curLightType = 0u;\n"
         "    g_E = vec3(0.0);\n    g_ncomps = 3.0;\n"
         "    g_time = tsl_pc.time;\n    g_dtime = tsl_pc.dtime;\n"
-        "    tsl_luBase = tsl_pc.uniformBase + tsl_pc.numGrids * TSL_GRID_UNIFORM_WORDS;\n"
         "    if (tsl_pc.numGrids == 0u) return;\n"
         "    if (id < tsl_pc.numGrids) {\n"
         "      tsl_grid = tsl_grids[tsl_pc.firstGrid + id];\n"
@@ -2447,7 +2418,12 @@ class Gen {
   }
 
   std::string mainFunction() {
-    std::string s = "void main() {\n" + lightPreload();
+    std::string s = "void main() {\n";
+    // The lights' slots follow this dispatch's grid slots (shading_abi.h); from push constants
+    // only, so the preload below reads them as scalars.
+    if (gridWords_ + lightWords_ > 0)
+      s += "  tsl_luBase = tsl_pc.uniformBase + tsl_pc.numGrids * TSL_GRID_UNIFORM_WORDS;\n";
+    s += lightPreload();
     if (gridWords_ + lightWords_ > 0) s += prologueMain();
     s +=
         "  if (gl_WorkGroupID.x >= tsl_pc.numGrids) return;\n"
@@ -2461,7 +2437,6 @@ class Gen {
         std::string(
             gridWords_ + lightWords_ > 0
                 ? "  tsl_gu = tsl_pc.uniformBase + gl_WorkGroupID.x * TSL_GRID_UNIFORM_WORDS;\n"
-                  "  tsl_luBase = tsl_pc.uniformBase + tsl_pc.numGrids * TSL_GRID_UNIFORM_WORDS;\n"
                 : "") +
         std::string(lightCache_ ? "  tsl_lcValid = 0u;\n" : "") +
         "  g_P = tsl_rv(TSL_ROW_P);\n"
