@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tessera/rib/SearchPath.h"
 #include "tessera/rib/Tools.h"
 
 using namespace tessera::rib;
@@ -68,27 +69,16 @@ int runInfo(Args& a) {
 int runCheck(Args& a) {
   CheckOptions o = defaultCheckOptions();
   std::vector<std::string> files;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> out;
-    size_t b = 0;
-    while (b <= s.size()) {
-      size_t e = s.find(':', b);
-      if (e == std::string::npos) e = s.size();
-      if (e > b) out.push_back(s.substr(b, e - b));
-      b = e + 1;
-    }
-    return out;
-  };
   while (a.more()) {
     std::string s = a.next();
     if (s == "--shaderpath" && a.more())
-      o.shaderPath = split(a.next());
+      o.shaderPath = splitSearchPath(a.next());
     else if (s == "--texturepath" && a.more())
-      o.texturePath = split(a.next());
+      o.texturePath = splitSearchPath(a.next());
     else if (s == "--archivepath" && a.more())
-      o.archivePath = split(a.next());
+      o.archivePath = splitSearchPath(a.next());
     else if (s == "--proceduralpath" && a.more())
-      o.proceduralPath = split(a.next());
+      o.proceduralPath = splitSearchPath(a.next());
     else if (s.size() > 1 && s[0] == '-' && s != "-")
       return usage();
     else
