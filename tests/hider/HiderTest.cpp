@@ -308,17 +308,8 @@ TEST_F(GpuTest, HiderIrregularDenseMeshCountsEverySampleOnce) {
   HiderOptions o = baseOptions(160, 120);
   o.xsamples = o.ysamples = 8;
   const int n = 301, m = 221;
-  auto at = [](int i, int j) {
-    unsigned h = unsigned(i * 73856093) ^ unsigned(j * 19349663);
-    h ^= h >> 15;
-    h *= 0x2c1b3c6du;
-    h ^= h >> 12;
-    float dx = float(h & 0xFFFF) / 65536.0f - 0.5f, dy = float(h >> 16) / 65536.0f - 0.5f;
-    float x = 5.0f + 0.5f * float(i) + 0.3f * dx, y = 5.0f + 0.5f * float(j) + 0.3f * dy;
-    return Vec3{x + 0.37f * y, -y, 4.0f};  // sheared: edges in every direction
-  };
-  auto grids =
-      latticeGrids(n, m, at, {0.25f, 0.25f, 0.25f}, {0.5f, 0.5f, 0.5f}, TSL_GRID_TWO_SIDED);
+  auto grids = latticeGrids(n, m, irregularVertex, {0.25f, 0.25f, 0.25f}, {0.5f, 0.5f, 0.5f},
+                            TSL_GRID_TWO_SIDED);
   Image im = hideGrids(ctx(), o, grids, 4);
   int checked = 0;
   for (int y = 8; y < 110; ++y)

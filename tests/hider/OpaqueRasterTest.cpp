@@ -70,18 +70,6 @@ std::vector<SyntheticGrid> cutLattice(int n, int m, int cell,
   return out;
 }
 
-// An irregular sheared lattice (vertices at arbitrary float positions, edges in every
-// direction), ~0.5 px micropolygons, z = 4.
-Vec3 irregularVertex(int i, int j) {
-  unsigned h = unsigned(i * 73856093) ^ unsigned(j * 19349663);
-  h ^= h >> 15;
-  h *= 0x2c1b3c6du;
-  h ^= h >> 12;
-  float dx = float(h & 0xFFFF) / 65536.0f - 0.5f, dy = float(h >> 16) / 65536.0f - 0.5f;
-  float x = 5.0f + 0.5f * float(i) + 0.3f * dx, y = 5.0f + 0.5f * float(j) + 0.3f * dy;
-  return Vec3{x + 0.37f * y, -y, 4.0f};
-}
-
 const Vec3 kRed{1, 0, 0}, kOpaque{1, 1, 1};
 const Vec3 kBlueHalf{0, 0, 0.5f}, kHalf{0.5f, 0.5f, 0.5f};  // premultiplied blue, Oi = 0.5
 

@@ -21,6 +21,16 @@ SyntheticGrid makeGrid(int nu, int nv, const std::function<Vec3(float, float)>& 
   return g;
 }
 
+Vec3 irregularVertex(int i, int j) {
+  unsigned h = unsigned(i * 73856093) ^ unsigned(j * 19349663);
+  h ^= h >> 15;
+  h *= 0x2c1b3c6du;
+  h ^= h >> 12;
+  float dx = float(h & 0xFFFF) / 65536.0f - 0.5f, dy = float(h >> 16) / 65536.0f - 0.5f;
+  float x = 5.0f + 0.5f * float(i) + 0.3f * dx, y = 5.0f + 0.5f * float(j) + 0.3f * dy;
+  return Vec3{x + 0.37f * y, -y, 4.0f};  // sheared
+}
+
 CameraProjection orthoCamera(float scale, float cx, float cy) {
   CameraProjection c;
   c.cameraToRaster = {scale, 0, 0, cx, 0, -scale, 0, cy, 0, 0, 1, 0, 0, 0, 0, 1};

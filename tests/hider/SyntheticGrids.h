@@ -24,6 +24,10 @@ struct SyntheticGrid {
 SyntheticGrid makeGrid(int nu, int nv, const std::function<Vec3(float u, float v)>& position,
                        Vec3 colour, Vec3 opacity, uint32_t flags);
 
+// Vertex (i, j) of an irregular sheared lattice: arbitrary float positions (hashed jitter),
+// edges in every direction, ~0.5 px micropolygons from raster (5, 5) on, z = 4.
+Vec3 irregularVertex(int i, int j);
+
 // Orthographic camera: raster = (x * scale + cx, -y * scale + cy); z passes through.
 CameraProjection orthoCamera(float scale, float cx, float cy);
 // Perspective camera: raster = (f x / z + cx, -f y / z + cy).
