@@ -128,27 +128,8 @@ bool collectPrimvars(const rib::Request& r, const Counts& counts, const Matrix& 
       return false;
     }
     // Geometric types are stored in camera space (shading happens there).
-    size_t elems = vals.size() / std::max(1, floatsPerElement(p.decl));
-    for (size_t e = 0; e < elems; ++e) {
-      float* f = vals.data() + e * floatsPerElement(p.decl);
-      Vec3 x(f[0], 0, 0);
-      switch (p.decl.type) {
-        case rib::ParamType::Point:
-          x = toCamera.transformPoint(Vec3(f[0], f[1], f[2]));
-          break;
-        case rib::ParamType::Vector:
-          x = toCamera.transformVector(Vec3(f[0], f[1], f[2]));
-          break;
-        case rib::ParamType::Normal:
-          x = toCamera.transformNormal(Vec3(f[0], f[1], f[2]));
-          break;
-        default:
-          continue;
-      }
-      f[0] = float(x.x);
-      f[1] = float(x.y);
-      f[2] = float(x.z);
-    }
+    if (auto g = state::geometric(p.decl.type))
+      toCamera.transformTriples(*g, vals.data(), vals.size() / 3);
     if (p.decl.type == rib::ParamType::HPoint) {
       // An hpoint transforms as a homogeneous point and divides by w: it reaches shaders as a
       // camera-space point (SL has no hpoint type).

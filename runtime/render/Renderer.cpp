@@ -249,19 +249,13 @@ struct Renderer::Frame {
         for (int x : given->ints) v.push_back(float(x));
       if (v.empty()) continue;
       // Points, vectors and normals given to a shader are in its "shader" space.
-      for (uint32_t e = 0; e < elems && (e + 1) * per <= v.size(); ++e) {
-        float* f = v.data() + e * per;
-        state::Vec3 x(f[0], per > 1 ? f[1] : 0, per > 2 ? f[2] : 0), y;
-        if (p.type == sl::BaseType::Point)
-          y = inst->shaderToCamera.transformPoint(x);
-        else if (p.type == sl::BaseType::Vector)
-          y = inst->shaderToCamera.transformVector(x);
-        else if (p.type == sl::BaseType::Normal)
-          y = inst->shaderToCamera.transformNormal(x);
-        else
-          continue;
-        f[0] = float(y.x), f[1] = float(y.y), f[2] = float(y.z);
-      }
+      using G = state::Matrix::Geometric;
+      std::optional<G> g = p.type == sl::BaseType::Point    ? std::optional(G::Point)
+                           : p.type == sl::BaseType::Vector ? std::optional(G::Vector)
+                           : p.type == sl::BaseType::Normal ? std::optional(G::Normal)
+                                                            : std::nullopt;
+      if (g)
+        inst->shaderToCamera.transformTriples(*g, v.data(), std::min<size_t>(elems, v.size() / 3));
       if (per == 3 && v.size() == 1 && p.arraySize == 0)  // a single float for a colour
         v = {v[0], v[0], v[0]};
       for (uint32_t k = 0; k < per * elems && k < v.size(); ++k)

@@ -182,18 +182,8 @@ void GraphicsState::handleAttribute(const rib::Request& r) {
   for (rib::Param p : r.params) {
     // Geometric values are given in the current space of the Attribute call; attribute()
     // returns them in "current" (camera) space, where shading happens.
-    rib::ParamType t = p.decl.type;
-    if (t == rib::ParamType::Point || t == rib::ParamType::Vector || t == rib::ParamType::Normal) {
-      for (size_t i = 0; i + 2 < p.floats.size(); i += 3) {
-        Vec3 v{p.floats[i], p.floats[i + 1], p.floats[i + 2]};
-        Vec3 c = t == rib::ParamType::Point    ? toCamera.transformPoint(v)
-                 : t == rib::ParamType::Vector ? toCamera.transformVector(v)
-                                               : toCamera.transformNormal(v);
-        p.floats[i] = float(c.x);
-        p.floats[i + 1] = float(c.y);
-        p.floats[i + 2] = float(c.z);
-      }
-    }
+    if (auto g = geometric(p.decl.type))
+      toCamera.transformTriples(*g, p.floats.data(), p.floats.size() / 3);
     auto it = std::find_if(store.begin(), store.end(),
                            [&](const rib::Param& q) { return q.name == p.name; });
     if (it != store.end())

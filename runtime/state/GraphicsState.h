@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,20 @@
 #include "tessera/rib/Request.h"
 
 namespace tessera::state {
+
+// A RIB parameter type as the geometric type its values transform as, if it is one.
+inline std::optional<Matrix::Geometric> geometric(rib::ParamType t) {
+  switch (t) {
+    case rib::ParamType::Point:
+      return Matrix::Geometric::Point;
+    case rib::ParamType::Vector:
+      return Matrix::Geometric::Vector;
+    case rib::ParamType::Normal:
+      return Matrix::Geometric::Normal;
+    default:
+      return std::nullopt;
+  }
+}
 
 // A shader as called by Surface, LightSource, ...: its name, the parameter list of the call and
 // the "shader" coordinate system (the current transformation at the call).

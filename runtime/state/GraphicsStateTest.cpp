@@ -35,6 +35,31 @@ void expectNear(const Vec3& a, const Vec3& b, double eps = 1e-9) {
   EXPECT_NEAR(a.z, b.z, eps);
 }
 
+TEST(Matrix, TransformTriplesAsPointsVectorsAndNormals) {
+  // Translate (1, 2, 3) then scale (2, 1, 4): a point moves, a vector only scales, and a normal
+  // scales by the inverse (it stays perpendicular to the scaled tangent plane).
+  Matrix m = Matrix::scale(2, 1, 4) * Matrix::translate(1, 2, 3);
+  float p[6] = {1, 1, 1, 0, 0, 0}, v[3] = {1, 1, 1}, n[6] = {1, 1, 1, 0, 0, 2};
+  m.transformTriples(Matrix::Geometric::Point, p, 2);
+  m.transformTriples(Matrix::Geometric::Vector, v, 1);
+  m.transformTriples(Matrix::Geometric::Normal, n, 2);
+  for (int i = 0; i < 2; ++i) {
+    Vec3 want = m.transformPoint(Vec3(i ? 0 : 1, i ? 0 : 1, i ? 0 : 1));
+    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(p[3 * i + c], float(want[c]));
+  }
+  Vec3 wv = m.transformVector(Vec3(1, 1, 1)), wn0 = m.transformNormal(Vec3(1, 1, 1)),
+       wn1 = m.transformNormal(Vec3(0, 0, 2));
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_FLOAT_EQ(v[c], float(wv[c]));
+    EXPECT_FLOAT_EQ(n[c], float(wn0[c]));
+    EXPECT_FLOAT_EQ(n[3 + c], float(wn1[c]));
+  }
+  // The normal of the plane x + y + z = 0 stays perpendicular to its transformed tangents.
+  Vec3 t1 = m.transformVector(Vec3(1, -1, 0)), t2 = m.transformVector(Vec3(0, 1, -1));
+  EXPECT_NEAR(n[0] * t1.x + n[1] * t1.y + n[2] * t1.z, 0.0, 1e-6);
+  EXPECT_NEAR(n[0] * t2.x + n[1] * t2.y + n[2] * t2.z, 0.0, 1e-6);
+}
+
 TEST(GraphicsState, LaterTransformsApplyFirstInObjectSpace) {
   // Translate then Scale: the object is scaled first, then translated (RISpec: each request
   // premultiplies the current transformation).

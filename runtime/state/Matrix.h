@@ -116,6 +116,21 @@ class Matrix {
             n.x * inv.m[4] + n.y * inv.m[5] + n.z * inv.m[6],
             n.x * inv.m[8] + n.y * inv.m[9] + n.z * inv.m[10]};
   }
+  // RenderMan's geometric types: how a value given in one space reaches another.
+  enum class Geometric { Point, Vector, Normal };
+  // Transforms n consecutive float triples in place (normals by the inverse transpose, which
+  // is computed once for all of them).
+  void transformTriples(Geometric g, float* xyz, size_t n) const {
+    const Matrix normals = g == Geometric::Normal ? inverse().transposed() : Matrix();
+    for (size_t i = 0; i < n; ++i) {
+      float* f = xyz + 3 * i;
+      Vec3 v(f[0], f[1], f[2]);
+      Vec3 r = g == Geometric::Point    ? transformPoint(v)
+               : g == Geometric::Vector ? transformVector(v)
+                                        : normals.transformVector(v);
+      f[0] = float(r.x), f[1] = float(r.y), f[2] = float(r.z);
+    }
+  }
   double determinant3() const {
     return m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) +
            m[2] * (m[4] * m[9] - m[5] * m[8]);
