@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
       tessera::spirv::GlslOptions go;
       go.name = f.filename().string();
       go.useCache = false;
-      go.optimize = o.optimizeSpirv;  // off: what tslc and the renderer run (no spirv-opt)
+      go.optimize = o.optimizeSpirv;  // off, as the renderer's group kernels: the short
+      go.quickOptimize = true;        // spirv-opt list (GlslOptions::quickOptimize)
       t0 = Clock::now();
       tessera::spirv::GlslResult g = tessera::spirv::compileCompute(s->glslModule, go);
       glslang.push_back(msSince(t0));

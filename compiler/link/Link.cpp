@@ -8,7 +8,6 @@
 #include <set>
 #include <sstream>
 
-#include <spirv-tools/optimizer.hpp>
 
 #include "compiler/codegen/Codegen.h"
 #include "compiler/frontend/Lexer.h"
@@ -395,41 +394,6 @@ std::string linkGroup(const GroupDesc& group,
   return link(group, intern, nullptr);
 }
 
-namespace {
-// A short spirv-opt pass list for group kernels: inlining, globals to function locals, SSA and
-// dead code removal. The full performance list costs 10-50x glslang's time; this one is a
-// fraction of it and hands lavapipe a kernel without private globals and calls.
-// Opt-in (TESSERA_SL_OPT=1, or 2 for CCP/branch/simplification too) until it measures faster
-// on an unloaded machine: under load the A/B was within noise, and it is not cached.
-std::vector<uint32_t> quickOptimize(std::vector<uint32_t> words) {
-  const char* env = std::getenv("TESSERA_SL_OPT");
-  if (!env || std::strcmp(env, "0") == 0) return words;
-  spvtools::Optimizer opt(SPV_ENV_VULKAN_1_1);
-  opt.SetMessageConsumer(
-      [](spv_message_level_t, const char*, const spv_position_t&, const char*) {});
-  opt.RegisterPass(spvtools::CreateWrapOpKillPass())
-      .RegisterPass(spvtools::CreateMergeReturnPass())
-      .RegisterPass(spvtools::CreateInlineExhaustivePass())
-      .RegisterPass(spvtools::CreateEliminateDeadFunctionsPass())
-      .RegisterPass(spvtools::CreatePrivateToLocalPass())
-      .RegisterPass(spvtools::CreateLocalSingleBlockLoadStoreElimPass())
-      .RegisterPass(spvtools::CreateLocalSingleStoreElimPass())
-      .RegisterPass(spvtools::CreateSSARewritePass())
-      .RegisterPass(spvtools::CreateAggressiveDCEPass());
-  if (env && std::strcmp(env, "2") == 0)
-    opt.RegisterPass(spvtools::CreateCCPPass())
-        .RegisterPass(spvtools::CreateDeadBranchElimPass())
-        .RegisterPass(spvtools::CreateBlockMergePass())
-        .RegisterPass(spvtools::CreateSimplificationPass())
-        .RegisterPass(spvtools::CreateAggressiveDCEPass());
-  std::vector<uint32_t> out;
-  spvtools::OptimizerOptions options;
-  options.set_run_validator(false);  // the input is glslang's (scalar layout); tests run spirv-val
-  if (!opt.Run(words.data(), words.size(), &out, options)) return words;  // keep the valid input
-  return out;
-}
-}  // namespace
-
 std::string linkGroup(const GroupDesc& group,
                       const std::function<uint32_t(const std::string&)>& intern,
                       GroupQueries* queries) {
@@ -454,12 +418,17 @@ std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
   spirv::GlslOptions go;
   go.name = "group";
   go.optimize = false;
+  // The short list: lavapipe builds the kernel 2-3x faster, the result is cached with the
+  // SPIR-V, and the full list would cost several times glslang's compile on a cold cache.
+  // TESSERA_SL_OPT=0 hands the driver glslang's output as it is (for A/B).
+  const char* env = std::getenv("TESSERA_SL_OPT");
+  go.quickOptimize = !(env && std::strcmp(env, "0") == 0);
   spirv::GlslResult r = spirv::compileCompute(glsl, go);
   if (!r.ok) {
     if (error) *error = "internal compiler error: shading group GLSL does not compile:\n" + r.log;
     return {};
   }
-  return quickOptimize(std::move(r.spirv));
+  return std::move(r.spirv);
 }
 
 std::string formatPrintfMessages(const uint32_t* words, size_t count,

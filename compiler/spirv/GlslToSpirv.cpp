@@ -40,7 +40,10 @@ uint64_t cacheKey(const std::string& source, const GlslOptions& options) {
   std::string tag = "vk1.1/spv1.3/glslang" + std::to_string(GLSLANG_VERSION_MAJOR) + "." +
                     std::to_string(GLSLANG_VERSION_MINOR) + "." +
                     std::to_string(GLSLANG_VERSION_PATCH) + "/fmt" +
-                    std::to_string(kCacheFormatVersion) + (options.optimize ? "/O" : "/O0");
+                    std::to_string(kCacheFormatVersion) +
+                    (options.optimize        ? "/O"
+                     : options.quickOptimize ? "/Oq"
+                                             : "/O0");
   uint64_t h = hash64(tag.data(), tag.size());
   return hash64(source.data(), source.size(), h);
 }
@@ -155,6 +158,27 @@ GlslResult compileCompute(const std::string& glslSource, const GlslOptions& opti
     optimizer.RegisterPerformancePasses();
     std::vector<uint32_t> optimized;
     if (!optimizer.Run(words.data(), words.size(), &optimized)) {
+      result.log += "ERROR: " + options.name + ": spirv-opt failed:\n" + optLog;
+      return result;
+    }
+    words = std::move(optimized);
+  } else if (options.quickOptimize) {
+    std::string optLog;
+    spvtools::Optimizer optimizer(SPV_ENV_VULKAN_1_1);
+    optimizer.SetMessageConsumer(collectInto(optLog));
+    optimizer.RegisterPass(spvtools::CreateWrapOpKillPass())
+        .RegisterPass(spvtools::CreateMergeReturnPass())
+        .RegisterPass(spvtools::CreateInlineExhaustivePass())
+        .RegisterPass(spvtools::CreateEliminateDeadFunctionsPass())
+        .RegisterPass(spvtools::CreatePrivateToLocalPass())
+        .RegisterPass(spvtools::CreateLocalSingleBlockLoadStoreElimPass())
+        .RegisterPass(spvtools::CreateLocalSingleStoreElimPass())
+        .RegisterPass(spvtools::CreateSSARewritePass())
+        .RegisterPass(spvtools::CreateAggressiveDCEPass());
+    spvtools::OptimizerOptions runOptions;
+    runOptions.set_run_validator(false);  // validated below, with the scalar block layout
+    std::vector<uint32_t> optimized;
+    if (!optimizer.Run(words.data(), words.size(), &optimized, runOptions)) {
       result.log += "ERROR: " + options.name + ": spirv-opt failed:\n" + optLog;
       return result;
     }

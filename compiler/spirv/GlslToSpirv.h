@@ -13,6 +13,10 @@ namespace tessera::spirv {
 struct GlslOptions {
   std::string name = "kernel";  // shown in error messages ("name:line: error: ...")
   bool optimize = true;         // run spirv-opt performance passes
+  // Without `optimize`: a short spirv-opt list (inline, private globals to locals, SSA, dead
+  // code). lavapipe builds the pipeline of such a module 2-3x faster (shading groups: 50-60
+  // ms -> about 20 ms) for a fraction of the performance list's compile time.
+  bool quickOptimize = false;
   bool useCache = true;         // cache directory: see cacheDirectory()
 };
 
