@@ -146,6 +146,11 @@ class HiderImpl final : public Hider {
                                           maxBinding_ / (kPoolVerts * 8)));
   }
 
+  void expectGrids(uint64_t grids) override {
+    if (slots_ != 0 || grids <= capacity_) return;
+    reserve(*ctx_.begin(), uint32_t(std::min<uint64_t>(grids, maxSlots_)), true);
+  }
+
   void hide(vk::CommandList& commands, const ShadedBatch& batch) override {
     if (batch.numGrids == 0) return;
     if (!batch.grids || !batch.points)
@@ -469,9 +474,10 @@ class HiderImpl final : public Hider {
     return std::move(image);
   }
 
-  void reserve(vk::CommandList& commands, uint32_t slots) {
+  void reserve(vk::CommandList& commands, uint32_t slots, bool exact = false) {
     if (slots <= capacity_) return;
-    uint32_t cap = std::max<uint32_t>({slots, capacity_ * 2, 64});
+    uint32_t cap =
+        exact ? std::max<uint32_t>(slots, 1) : std::max<uint32_t>({slots, capacity_ * 2, 64});
     cap = std::min(cap, maxSlots_);
     vk::Buffer verts[3];
     for (int b = 0; b < 3; ++b)

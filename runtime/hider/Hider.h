@@ -132,6 +132,10 @@ class Hider {
   // dispatch, after a barrier). The batch buffers must stay alive until the list is submitted.
   // Micropolygons may be kept until resolve(); memory is bounded by flushing internally.
   virtual void hide(vk::CommandList& commands, const ShadedBatch& batch) = 0;
+  // Optional hint before the first hide(): the frame holds about this many grids. The
+  // micropolygon pool is then allocated once at that size instead of growing by doubling
+  // (each growth copies the pool into fresh memory and keeps the old one to resolve()).
+  virtual void expectGrids(uint64_t grids) = 0;
   // Called after the frame's last batch was submitted: samples, filters, reads pixels back.
   virtual Image resolve() = 0;
   virtual HiderStats stats() const = 0;

@@ -656,6 +656,7 @@ void Renderer::renderWorld(const state::World& world) {
 
   // Built on another thread since the frame began (see hiderReady).
   std::unique_ptr<hider::Hider> hider = hiderReady.get();
+  hider->expectGrids(grids.size());
   dicerReady.get();
   st.hostMs["setup"] += msSince(t0);
 
@@ -805,6 +806,12 @@ void Renderer::renderWorld(const state::World& world) {
     report(rib::Severity::Warning, {world.sourceFile, 0},
            "printf() output of this frame's shaders did not fit its buffer: " +
                std::to_string(printfLost) + " words were lost");
+  // The batch buffers are spent (each batch finished before the next): their memory goes back
+  // to the allocator for the hider's sample buffers, instead of the hider touching fresh pages.
+  pointsBuf = {};
+  gridBuf = {};
+  diceBuf = {};
+  uniformsBuf = {};
   lastImage_ = hider->resolve();
   for (const vk::PassTime& p : ctx_.takePassTimes()) st.gpuMs[p.name] += p.ms;
   hider::HiderStats hs = hider->stats();

@@ -141,8 +141,9 @@ void adviseHugePages(void* p, VkDeviceSize bytes) {
 #endif
 }
 
-constexpr VkDeviceSize kBlockSize = 64ull << 20;     // standard sub-allocation block
-constexpr VkDeviceSize kStagingBytes = 32ull << 20;  // staging chunk for non-mappable memory
+constexpr VkDeviceSize kBlockSize = 64ull << 20;       // standard sub-allocation block
+constexpr size_t kKeptEmptyBytes = size_t(512) << 20;  // empty blocks kept for reuse, at most
+constexpr VkDeviceSize kStagingBytes = 32ull << 20;    // staging chunk for non-mappable memory
 constexpr uint32_t kQueriesPerPool = 256;
 constexpr uint32_t kSetsPerDescriptorPool = 256;
 constexpr uint32_t kMaxPushBytes = 128;
@@ -158,7 +159,6 @@ struct MemoryBlock {
   VkDeviceMemory memory = VK_NULL_HANDLE;
   VkDeviceSize size = 0;
   uint32_t memoryType = 0;
-  bool dedicated = false;  // sized for one large buffer; freed as soon as it is empty
   char* mapped = nullptr;  // persistent map when host-visible
   VkDeviceSize used = 0;
   std::map<VkDeviceSize, VkDeviceSize> freeRanges;  // offset -> size
@@ -890,34 +890,49 @@ Allocation ContextImpl::allocate(const VkMemoryRequirements& req, uint32_t memor
   const VkDeviceSize align = std::max<VkDeviceSize>(req.alignment, 16);
   const VkDeviceSize size = alignUp(req.size, align);
   std::lock_guard lock(memoryMutex_);
-  if (size <= kBlockSize / 2) {
-    for (auto& block : blocks_) {
-      if (block->dedicated || block->memoryType != memoryType) continue;
-      for (auto it = block->freeRanges.begin(); it != block->freeRanges.end(); ++it) {
-        const VkDeviceSize start = it->first, end = it->first + it->second;
-        const VkDeviceSize aligned = alignUp(start, align);
-        if (aligned + size > end) continue;
-        block->freeRanges.erase(it);
-        if (aligned > start) block->freeRanges[start] = aligned - start;
-        if (aligned + size < end) block->freeRanges[aligned + size] = end - (aligned + size);
-        block->used += size;
-        return {block.get(), aligned, size};
-      }
+  // First fit in any block of the type, large requests included: a block that held the
+  // frame's point batches is then reused by the hider's sample buffers. Memory the process has
+  // touched before is much cheaper than fresh memory (the kernel zeroes each new page: about 1
+  // ms per MiB on the CI machines, without huge pages several).
+  for (auto& block : blocks_) {
+    if (block->memoryType != memoryType) continue;
+    for (auto it = block->freeRanges.begin(); it != block->freeRanges.end(); ++it) {
+      const VkDeviceSize start = it->first, end = it->first + it->second;
+      const VkDeviceSize aligned = alignUp(start, align);
+      if (aligned + size > end) continue;
+      block->freeRanges.erase(it);
+      if (aligned > start) block->freeRanges[start] = aligned - start;
+      if (aligned + size < end) block->freeRanges[aligned + size] = end - (aligned + size);
+      block->used += size;
+      return {block.get(), aligned, size};
+    }
+  }
+  // Nothing fits: the empty blocks of the type are smaller than the request (an empty block at
+  // least as large would have held it), so they go before a new one is allocated and memory
+  // stays bounded by the live buffers plus the blocks kept for reuse.
+  for (auto it = blocks_.begin(); it != blocks_.end();) {
+    if ((*it)->memoryType == memoryType && (*it)->used == 0) {
+      vkFreeMemory(device_, (*it)->memory, nullptr);
+      deviceBytes_ -= (*it)->size;
+      it = blocks_.erase(it);
+    } else {
+      ++it;
     }
   }
   auto block = std::make_unique<MemoryBlock>();
-  block->dedicated = size > kBlockSize / 2;
-  block->size = block->dedicated ? size : kBlockSize;
+  // Large requests get a block of their own size (rounded to whole huge pages), later shared.
+  block->size = size > kBlockSize / 2 ? alignUp(size, VkDeviceSize(2) << 20) : kBlockSize;
   block->memoryType = memoryType;
   // Too large for the device at all: say so instead of asking the driver (the validation layer
   // rejects allocations larger than the heap).
   const VkDeviceSize heapBytes =
       memoryProperties_.memoryHeaps[memoryProperties_.memoryTypes[memoryType].heapIndex].size;
-  if (block->size > heapBytes || block->size > maxAllocationBytes_)
+  if (size > heapBytes || size > maxAllocationBytes_)
     throw Error("Vulkan: out of GPU memory: a buffer of " + std::to_string(size >> 20) +
                 " MiB is larger than the device allows (memory heap " +
                 std::to_string(heapBytes >> 20) + " MiB, largest allocation " +
                 std::to_string(std::min(heapBytes, maxAllocationBytes_) >> 20) + " MiB)");
+  block->size = std::min({block->size, heapBytes, maxAllocationBytes_});
   auto info = vkStruct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
   info.allocationSize = block->size;
   info.memoryTypeIndex = memoryType;
@@ -964,12 +979,13 @@ void ContextImpl::freeAllocation(const Allocation& a) {
       block->freeRanges.erase(it);
     }
   }
+  // Empty blocks are kept for reuse (allocate() releases them when a request outgrows them),
+  // up to kKeptEmptyBytes in all.
   if (block->used != 0) return;
-  // Keep one empty standard block per memory type for reuse; free the rest.
-  bool keep = !block->dedicated && std::none_of(blocks_.begin(), blocks_.end(), [&](const auto& b) {
-    return b.get() != block && !b->dedicated && b->used == 0 && b->memoryType == block->memoryType;
-  });
-  if (keep) return;
+  size_t keptEmpty = 0;
+  for (const auto& b : blocks_)
+    if (b.get() != block && b->used == 0) keptEmpty += b->size;
+  if (keptEmpty + block->size <= kKeptEmptyBytes) return;
   vkFreeMemory(device_, block->memory, nullptr);
   deviceBytes_ -= block->size;
   blocks_.erase(std::find_if(blocks_.begin(), blocks_.end(),

@@ -140,12 +140,27 @@ TEST_F(GpuTest, SubAllocatorReusesFreedRangesAndTracksPeak) {
     ASSERT_EQ(v.back(), static_cast<uint32_t>(i * 2654435761u));
   }
   buffers.clear();
-  // A large buffer gets its own block, returned when freed.
+  // A large buffer gets a block of its own size, kept when freed: later buffers that fit are
+  // sub-allocated from it (memory already touched is cheaper than fresh memory).
   {
     Buffer big = ctx().createBuffer(200u << 20);
     EXPECT_GE(ctx().memoryStats().deviceBytes, before.deviceBytes + (200u << 20));
   }
-  EXPECT_LT(ctx().memoryStats().deviceBytes, before.deviceBytes + (200u << 20));
+  const size_t kept = ctx().memoryStats().deviceBytes;
+  {
+    Buffer a = ctx().createBuffer(120u << 20), b = ctx().createBuffer(70u << 20);
+    EXPECT_EQ(ctx().memoryStats().deviceBytes, kept) << "both fit the kept block";
+    std::vector<uint32_t> v(16, 7u), w(16, 0u);
+    ctx().upload(b, v.data(), 64, (70u << 20) - 64);
+    ctx().download(b, w.data(), 64, (70u << 20) - 64);
+    EXPECT_EQ(w, v);
+  }
+  // A request larger than every empty block releases them first: memory stays bounded by
+  // the live buffers and the blocks kept for reuse.
+  {
+    Buffer bigger = ctx().createBuffer(300u << 20);
+    EXPECT_LT(ctx().memoryStats().deviceBytes, kept + (300u << 20));
+  }
 }
 
 TEST_F(GpuTest, SaxpyOneMillionMatchesCpu) {

@@ -687,6 +687,26 @@ TEST_F(GpuTest, HiderBandsAndBatchesDoNotChangeTheImage) {
   for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], c.z[i]) << i;
 }
 
+// The pool size hint (Hider::expectGrids) only changes how the pool is allocated: exact,
+// too small (the pool still grows) or too large, the image is the same.
+TEST_F(GpuTest, HiderPoolSizeHintDoesNotChangeTheImage) {
+  HiderOptions o = baseOptions(80, 60);
+  auto grids = discGrids(40.0, 30.0, 26.0, 24, 9, 12, 3.0f, {0.4f, 0.5f, 0.6f}, 0);
+  HiderStats none;
+  Image a = hideGrids(ctx(), o, grids, 3, &none);
+  EXPECT_EQ(none.grids, 24u);
+  EXPECT_GT(none.visibleMicropolygons, 1000u);
+  for (int64_t hint : {int64_t(24), int64_t(5), int64_t(1000)}) {
+    HiderStats s;
+    Image b = hideGrids(ctx(), o, grids, 3, &s, hint);
+    EXPECT_EQ(s.grids, none.grids) << hint;
+    EXPECT_EQ(s.visibleMicropolygons, none.visibleMicropolygons) << hint;
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    for (size_t i = 0; i < a.rgba.size(); ++i) ASSERT_EQ(a.rgba[i], b.rgba[i]) << hint << " " << i;
+    for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], b.z[i]) << hint << " " << i;
+  }
+}
+
 TEST_F(GpuTest, HiderReportsProgressPerBand) {
   HiderOptions o = baseOptions(64, 64);
   o.sampleMemoryBytes = 1 << 20;

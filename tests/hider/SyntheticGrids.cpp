@@ -45,7 +45,8 @@ CameraProjection perspectiveCamera(float f, float cx, float cy) {
 }
 
 Image hideGrids(vk::Context& ctx, const HiderOptions& options,
-                const std::vector<SyntheticGrid>& grids, int batches, HiderStats* stats) {
+                const std::vector<SyntheticGrid>& grids, int batches, HiderStats* stats,
+                int64_t expectGrids) {
   const uint32_t rows = TSL_ROW_BUILTIN_COUNT;
   std::vector<abi::TslGrid> descs(grids.size());
   std::vector<float> points(grids.size() * rows * TSL_MAX_GRID_POINTS, 0.0f);
@@ -70,6 +71,7 @@ Image hideGrids(vk::Context& ctx, const HiderOptions& options,
       }
   }
   auto hider = Hider::create(ctx, options);
+  if (expectGrids >= 0) hider->expectGrids(uint64_t(expectGrids));
   if (!grids.empty()) {
     vk::Buffer gridBuf = ctx.createBuffer(descs.size() * sizeof(abi::TslGrid), "test.grids");
     vk::Buffer pointBuf = ctx.createBuffer(points.size() * 4, "test.points");

@@ -34,8 +34,9 @@ CameraProjection orthoCamera(float scale, float cx, float cy);
 CameraProjection perspectiveCamera(float f, float cx, float cy);
 
 // Uploads the grids as one batch (or `batches` batches in order), hides and resolves.
+// `expectGrids` >= 0 is passed to Hider::expectGrids before the first batch.
 Image hideGrids(vk::Context& ctx, const HiderOptions& options,
                 const std::vector<SyntheticGrid>& grids, int batches = 1,
-                HiderStats* stats = nullptr);
+                HiderStats* stats = nullptr, int64_t expectGrids = -1);
 
 }  // namespace tessera::hider::testing
