@@ -691,7 +691,7 @@ TEST_F(GpuTest, HiderBandsAndBatchesDoNotChangeTheImage) {
 // too small (the pool still grows) or too large, the image is the same.
 TEST_F(GpuTest, HiderPoolSizeHintDoesNotChangeTheImage) {
   HiderOptions o = baseOptions(80, 60);
-  auto grids = discGrids(40.0, 30.0, 26.0, 24, 9, 12, 3.0f, {0.4f, 0.5f, 0.6f}, 0);
+  auto grids = discGrids(40.0, 30.0, 26.0, 24, 9, 12, 3.0f, {0.4f, 0.5f, 0.6f}, TSL_GRID_TWO_SIDED);
   HiderStats none;
   Image a = hideGrids(ctx(), o, grids, 3, &none);
   EXPECT_EQ(none.grids, 24u);
