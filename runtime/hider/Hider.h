@@ -55,6 +55,7 @@
 #include <vector>
 
 #include "runtime/vk/Context.h"
+#include "runtime/vk/HostVector.h"
 
 namespace tessera::hider {
 
@@ -106,11 +107,12 @@ struct ShadedBatch {
 // Pixels of the crop window, row-major from the top-left, 4 floats RGBA (premultiplied by
 // alpha as RenderMan outputs it) and one float depth (camera z of the nearest opaque-enough
 // sample, +inf where nothing was hit).
+// (HostVector: huge-page backed for frame-sized arrays, see runtime/vk/HostVector.h.)
 struct Image {
   int width = 0, height = 0;
   int originX = 0, originY = 0;  // crop origin in the full image
-  std::vector<float> rgba;
-  std::vector<float> z;
+  vk::HostVector<float> rgba;
+  vk::HostVector<float> z;
 };
 
 struct HiderStats {

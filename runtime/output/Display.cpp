@@ -363,7 +363,7 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
   for (const std::string& c : data.channels) names.push_back(c.c_str());
   // Quantized values are integers already: hand them over in the file's own type, so the
   // writer does no scaling or rounding of its own.
-  std::vector<uint16_t> u16;
+  vk::HostVector<uint16_t> u16;
   const void* pixels = data.values.data();
   if (data.bits == 8) {
     pixels = data.bytes.data();

@@ -12,6 +12,7 @@
 
 #include "compiler/spirv/GlslToSpirv.h"
 #include "runtime/vk/Context.h"
+#include "runtime/vk/HostVector.h"
 #include "runtime/vk/testing/GpuTest.h"
 
 namespace tessera::vk {
@@ -864,3 +865,20 @@ TEST(ContextLifetime, BuffersOutlivingTheContextDoNotCrash) {
 
 }  // namespace
 }  // namespace tessera::vk
+
+// Frame-sized host arrays are mapped on huge-page boundaries (runtime/vk/HostVector.h); small
+// ones come from the heap. Either way they behave as vectors.
+TEST(HostVector, LargeArraysAreHugePageAlignedAndHoldTheirValues) {
+  tessera::vk::HostVector<float> big(3u << 20, 1.5f);  // 12 MiB
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(big.data()) % (2u << 20), 0u);
+  for (size_t i = 0; i < big.size(); i += 4097) big[i] = float(i);
+  tessera::vk::HostVector<float> copy = big;
+  copy.resize(copy.size() + (1u << 20), -1.0f);  // grows into a new mapping
+  for (size_t i = 0; i < big.size(); i += 4097) ASSERT_EQ(copy[i], float(i));
+  EXPECT_EQ(copy[big.size() + 5], -1.0f);
+  EXPECT_EQ(copy[1], 1.5f);
+  tessera::vk::HostVector<uint8_t> small(100, 7);
+  EXPECT_EQ(small[99], 7);
+  small.assign(5u << 20, 3);  // from the heap to a mapping
+  EXPECT_EQ(small[(5u << 20) - 1], 3);
+}

@@ -1,0 +1,69 @@
+// Host buffers for frame-sized results (pixels read back from the device, quantized display
+// data): std::vector with an allocator that maps large arrays with transparent huge pages.
+//
+// Why: every page a process touches for the first time is zeroed by the kernel. On the
+// virtual machines Tessera's CI and users' render farms run on, that costs 1-3 ms per MiB with
+// 4 KiB pages (a 1080p RGBA float image and its depth: 41 MB, 120-150 ms measured, more than
+// the whole filter pass) and several times less with 2 MiB pages. Small arrays use the heap.
+#pragma once
+
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <new>
+#include <vector>
+
+namespace tessera::vk {
+
+template <class T>
+struct LargePageAllocator {
+  using value_type = T;
+  static constexpr size_t kLargeBytes = size_t(1) << 20;  // mapped (and advised) from here up
+  static constexpr size_t kHugePage = size_t(2) << 20;
+
+  LargePageAllocator() = default;
+  template <class U>
+  LargePageAllocator(const LargePageAllocator<U>&) noexcept {}
+
+  T* allocate(size_t n) {
+    if (n > size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
+    const size_t bytes = n * sizeof(T);
+    if (bytes < kLargeBytes) return static_cast<T*>(::operator new(bytes));
+    // Mapped one huge page larger and trimmed to a huge-page boundary: only whole, aligned
+    // 2 MiB ranges can be huge pages.
+    const size_t size = roundUp(bytes);
+    void* m = ::mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
+                     -1, 0);
+    if (m == MAP_FAILED) throw std::bad_alloc();
+    char* base = static_cast<char*>(m);
+    char* p = reinterpret_cast<char*>(roundUp(reinterpret_cast<size_t>(base)));
+    if (p > base) ::munmap(base, size_t(p - base));
+    if (base + size + kHugePage > p + size)
+      ::munmap(p + size, size_t(base + size + kHugePage - (p + size)));
+#ifdef MADV_HUGEPAGE
+    ::madvise(p, size, MADV_HUGEPAGE);  // advice only: failure leaves 4 KiB pages
+#endif
+    return reinterpret_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t n) noexcept {
+    const size_t bytes = n * sizeof(T);
+    if (bytes < kLargeBytes)
+      ::operator delete(p);
+    else
+      ::munmap(p, roundUp(bytes));
+  }
+  template <class U>
+  bool operator==(const LargePageAllocator<U>&) const noexcept {
+    return true;
+  }
+
+ private:
+  static size_t roundUp(size_t bytes) {
+    return (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  }
+};
+
+template <class T>
+using HostVector = std::vector<T, LargePageAllocator<T>>;
+
+}  // namespace tessera::vk
