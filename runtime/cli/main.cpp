@@ -27,13 +27,20 @@ const char* kUsage =
     "                      search DIR for shaders before the standard library\n"
     "  -h, --help          this text\n";
 
-// Creates the Vulkan context in the background while the first file is read, and the renderer
-// when the first world ends.
+// Creates the Vulkan context in the background from start-up, and the renderer when the first
+// world ends: the renderer's host work (primitives, shaders, splitting) runs while the driver
+// still loads (about 100 ms on lavapipe, most of it one thread mapping LLVM), and its first
+// GPU step waits for the context.
 class LazyRenderer : public tessera::state::WorldRenderer {
  public:
   LazyRenderer(const tessera::vk::ContextOptions& o, tessera::render::RenderOptions ro,
                tessera::state::DiagnosticSink sink, bool stats)
-      : future_(tessera::vk::Context::createAsync(o)),
+      : context_(std::async(std::launch::async,
+                            [this, o] {
+                              owned_ = tessera::vk::Context::create(o);
+                              return owned_.get();
+                            })
+                     .share()),
         options_(std::move(ro)),
         sink_(std::move(sink)),
         stats_(stats) {}
@@ -42,13 +49,21 @@ class LazyRenderer : public tessera::state::WorldRenderer {
     tessera::output::setDisplaySearchPath(
         tessera::state::searchDirectories(w.options.searchPath("display"), {}));
     if (!renderer_) {
-      ctx_ = future_.get();
       // The image writers load on a background thread while the world is diced and shaded;
-      // writing a display waits for them. Not earlier: dlopen is serialised by the dynamic
-      // loader's lock, and loading beside the Vulkan driver delayed the device (on the
-      // critical path) by the whole load.
-      for (const auto& d : w.options.displays) tessera::output::preloadDisplayModule(d.type);
-      renderer_ = std::make_unique<tessera::render::Renderer>(*ctx_, options_, sink_);
+      // writing a display waits for them. Not before the context exists: dlopen is serialised
+      // by the dynamic loader's lock, and loading beside the Vulkan driver delayed the device
+      // (on the critical path) by the whole load.
+      std::vector<std::string> types;
+      for (const auto& d : w.options.displays) types.push_back(d.type);
+      preload_ = std::async(std::launch::async, [context = context_, types] {
+        try {
+          context.get();
+        } catch (...) {
+          return;  // the renderer reports the failure
+        }
+        for (const std::string& t : types) tessera::output::preloadDisplayModule(t);
+      });
+      renderer_ = std::make_unique<tessera::render::Renderer>(context_, options_, sink_);
     }
     renderer_->renderWorld(w);
     if (stats_) std::printf("%s", renderer_->statsText().c_str());
@@ -56,16 +71,22 @@ class LazyRenderer : public tessera::state::WorldRenderer {
   size_t errors() const { return renderer_ ? renderer_->errorCount() : 0; }
   // Writes the pipeline cache so the next run starts warm.
   void finish() {
-    if (ctx_) ctx_->savePipelineCache();
+    if (ready()) owned_->savePipelineCache();
   }
   ~LazyRenderer() override {
     renderer_.reset();
-    if (ctx_) ctx_->savePipelineCache();
+    if (preload_.valid()) preload_.wait();
+    if (ready()) owned_->savePipelineCache();
   }
 
  private:
-  std::future<std::unique_ptr<tessera::vk::Context>> future_;
-  std::unique_ptr<tessera::vk::Context> ctx_;
+  bool ready() const {
+    context_.wait();  // the creating thread has finished with owned_
+    return owned_ != nullptr;
+  }
+  std::unique_ptr<tessera::vk::Context> owned_;  // set by the creating thread
+  std::shared_future<tessera::vk::Context*> context_;
+  std::future<void> preload_;
   std::unique_ptr<tessera::render::Renderer> renderer_;
   tessera::render::RenderOptions options_;
   tessera::state::DiagnosticSink sink_;

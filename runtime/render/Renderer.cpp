@@ -8,6 +8,7 @@
 #include <cstring>
 #include <future>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -266,8 +267,23 @@ struct Renderer::Frame {
   }
 };
 
+namespace {
+std::shared_future<vk::Context*> readyContext(vk::Context& ctx) {
+  std::promise<vk::Context*> p;
+  p.set_value(&ctx);
+  return p.get_future().share();
+}
+}  // namespace
+
 Renderer::Renderer(vk::Context& ctx, RenderOptions options, state::DiagnosticSink diagnostics)
-    : ctx_(ctx), options_(std::move(options)), diagnostics_(std::move(diagnostics)), library_([&] {
+    : Renderer(readyContext(ctx), std::move(options), std::move(diagnostics)) {}
+
+Renderer::Renderer(std::shared_future<vk::Context*> context, RenderOptions options,
+                   state::DiagnosticSink diagnostics)
+    : context_(std::move(context)),
+      options_(std::move(options)),
+      diagnostics_(std::move(diagnostics)),
+      library_([&] {
         std::vector<std::string> dirs = options_.shaderDirs;
         std::vector<std::string> std = options_.standardShaderDirs.empty()
                                            ? defaultStandardShaderDirs()
@@ -286,11 +302,11 @@ void Renderer::report(rib::Severity s, const rib::SourceLoc& loc, const std::str
 size_t Renderer::flushPrintf(const vk::Buffer& messages, size_t capacityWords,
                              const std::vector<std::string>& strings) {
   uint32_t used = 0;
-  ctx_.download(messages, &used, sizeof used);
+  ctx().download(messages, &used, sizeof used);
   if (used == 0) return 0;
   size_t n = std::min<size_t>(size_t(used) + 2, capacityWords);
   std::vector<uint32_t> words(n);
-  ctx_.download(messages, words.data(), n * sizeof(uint32_t));
+  ctx().download(messages, words.data(), n * sizeof(uint32_t));
   size_t lost = 0;
   std::string text = sl::formatPrintfMessages(
       words.data(), n,
@@ -302,14 +318,13 @@ size_t Renderer::flushPrintf(const vk::Buffer& messages, size_t capacityWords,
     std::fflush(stdout);
   }
   const uint32_t zero = 0;
-  ctx_.upload(messages, &zero, sizeof zero);  // the next batch starts an empty buffer
+  ctx().upload(messages, &zero, sizeof zero);  // the next batch starts an empty buffer
   return lost;
 }
 
 void Renderer::renderWorld(const state::World& world) {
   auto tFrame = Clock::now();
   FrameStats st;
-  st.device = ctx_.deviceName();
   const state::Options& opt = world.options;
   state::Camera cam = state::Camera::fromOptions(opt);
   hider::HiderOptions ho;
@@ -329,12 +344,14 @@ void Renderer::renderWorld(const state::World& world) {
   ho.camera.orthographic = cam.orthographic;
   ho.camera.nearClip = float(cam.nearClip);
   ho.camera.farClip = float(std::min(cam.farClip, 1e30));
-  // The hider's kernels (and below, the dice kernels) are built on other threads while this one
-  // prepares, splits and links the shading groups: pipeline creation is most of a small
-  // frame's time on lavapipe (spirv -> NIR -> LLVM), and the driver builds in parallel.
+  // The hider's kernels (and below, the dice kernels) are built on other threads, as soon as
+  // the context exists, while this one prepares, splits and links the shading groups:
+  // pipeline creation is most of a small frame's time on lavapipe (spirv -> NIR -> LLVM), and
+  // the driver builds in parallel. Nothing before the link needs the context.
   std::future<std::unique_ptr<hider::Hider>> hiderReady =
-      std::async(std::launch::async, [this, ho] { return hider::Hider::create(ctx_, ho); });
-  geom::DiceKernels dicer(ctx_);
+      std::async(std::launch::async,
+                 [context = context_, ho] { return hider::Hider::create(*context.get(), ho); });
+  std::optional<geom::DiceKernels> dicer;
   std::future<void> dicerReady;
   std::vector<std::string> dirs = library_.searchDirs(opt.shaderPath, world.sourceFile);
   Frame fr;
@@ -523,9 +540,10 @@ void Renderer::renderWorld(const state::World& world) {
   {
     std::array<bool, geom::kNumFamilies> families{};
     for (const PrimRecord& r : prims) families[size_t(r.prim.family)] = true;
-    dicerReady = std::async(std::launch::async, [&dicer, families] {
+    dicerReady = std::async(std::launch::async, [&dicer, families, context = context_] {
+      dicer.emplace(*context.get());
       for (int f = 0; f < geom::kNumFamilies; ++f)
-        if (families[size_t(f)]) dicer.pipeline(geom::Family(f));
+        if (families[size_t(f)]) dicer->pipeline(geom::Family(f));
     });
   }
   // ---- Split ----
@@ -594,7 +612,7 @@ void Renderer::renderWorld(const state::World& world) {
       pd.spirv = std::move(spirv);
       pd.numBuffers = 9;
       pd.pushConstantBytes = sizeof(abi::TslShadePush);
-      it = groupPipelines_.emplace(key, ctx_.pipeline(pd)).first;
+      it = groupPipelines_.emplace(key, ctx().pipeline(pd)).first;
     }
     g.pipeline = it->second;
   }
@@ -646,13 +664,13 @@ void Renderer::renderWorld(const state::World& world) {
   msgW.w.assign(std::max<uint32_t>(options_.printfWords, 2u), 0);
   msgW.w[1] = uint32_t(msgW.w.size());
   size_t printfLost = 0;
-  vk::Buffer paramsBuf = fr.params.upload(ctx_, "params");
-  vk::Buffer lightsBuf = lightW.upload(ctx_, "lights");
-  vk::Buffer listsBuf = fr.lightLists.upload(ctx_, "lightLists");
-  vk::Buffer matBuf = matW.upload(ctx_, "matrices");
-  vk::Buffer spaceBuf = spaceW.upload(ctx_, "spaceOfString");
-  vk::Buffer msgBuf = msgW.upload(ctx_, "messages");
-  vk::Buffer primBuf = fr.prims.upload(ctx_, "prims");
+  vk::Buffer paramsBuf = fr.params.upload(ctx(), "params");
+  vk::Buffer lightsBuf = lightW.upload(ctx(), "lights");
+  vk::Buffer listsBuf = fr.lightLists.upload(ctx(), "lightLists");
+  vk::Buffer matBuf = matW.upload(ctx(), "matrices");
+  vk::Buffer spaceBuf = spaceW.upload(ctx(), "spaceOfString");
+  vk::Buffer msgBuf = msgW.upload(ctx(), "messages");
+  vk::Buffer primBuf = fr.prims.upload(ctx(), "prims");
 
   // Built on another thread since the frame began (see hiderReady).
   std::unique_ptr<hider::Hider> hider = hiderReady.get();
@@ -661,8 +679,8 @@ void Renderer::renderWorld(const state::World& world) {
   st.hostMs["setup"] += msSince(t0);
 
   // ---- Batches: dice -> shade -> hide ----
-  size_t maxPointBytes = std::min(options_.maxBatchPointBytes, ctx_.maxStorageBufferRange());
-  uint32_t maxGrids = std::min<uint32_t>(options_.maxBatchGrids, ctx_.maxWorkGroupCount(0));
+  size_t maxPointBytes = std::min(options_.maxBatchPointBytes, ctx().maxStorageBufferRange());
+  uint32_t maxGrids = std::min<uint32_t>(options_.maxBatchGrids, ctx().maxWorkGroupCount(0));
   vk::Buffer pointsBuf, gridBuf, diceBuf, uniformsBuf;
   const uint32_t numLights = uint32_t(fr.lights.size());
   std::vector<abi::TslGrid> batchGrids;
@@ -712,10 +730,10 @@ void Renderer::renderWorld(const state::World& world) {
     // Upload (buffers grow as needed and are reused across batches: each batch is submitted
     // and finished before the next is recorded).
     size_t pointBytes = floats * 4;
-    if (pointsBuf.size() < pointBytes) pointsBuf = ctx_.createBuffer(pointBytes, "points");
+    if (pointsBuf.size() < pointBytes) pointsBuf = ctx().createBuffer(pointBytes, "points");
     size_t gridBytes = batchGrids.size() * sizeof(abi::TslGrid);
-    if (gridBuf.size() < gridBytes) gridBuf = ctx_.createBuffer(gridBytes, "grids");
-    ctx_.upload(gridBuf, batchGrids.data(), gridBytes);
+    if (gridBuf.size() < gridBytes) gridBuf = ctx().createBuffer(gridBytes, "grids");
+    ctx().upload(gridBuf, batchGrids.data(), gridBytes);
     std::vector<uint32_t> allDice;
     uint32_t famFirst[geom::kNumFamilies], famCount[geom::kNumFamilies];
     for (int f = 0; f < geom::kNumFamilies; ++f) {
@@ -724,14 +742,14 @@ void Renderer::renderWorld(const state::World& world) {
       allDice.insert(allDice.end(), diceWords[f].begin(), diceWords[f].end());
     }
     if (diceBuf.size() < allDice.size() * 4)
-      diceBuf = ctx_.createBuffer(allDice.size() * 4, "dice");
-    ctx_.upload(diceBuf, allDice.data(), allDice.size() * 4);
+      diceBuf = ctx().createBuffer(allDice.size() * 4, "dice");
+    ctx().upload(diceBuf, allDice.data(), allDice.size() * 4);
     st.hostMs["batch"] += msSince(tb);
 
-    std::unique_ptr<vk::CommandList> cl = ctx_.begin();
+    std::unique_ptr<vk::CommandList> cl = ctx().begin();
     cl->beginPass("dice");
     for (int f = 0; f < geom::kNumFamilies; ++f)
-      dicer.record(*cl, geom::Family(f), diceBuf, famFirst[f], famCount[f], pointsBuf, primBuf);
+      dicer->record(*cl, geom::Family(f), diceBuf, famFirst[f], famCount[f], pointsBuf, primBuf);
     cl->endPass();
     cl->barrier();
     // Each run of grids of one group gets its region of the uniform prologue's values.
@@ -751,13 +769,13 @@ void Renderer::renderWorld(const state::World& world) {
         first += count;
       }
     }
-    if (uniformWords * 4 > ctx_.maxStorageBufferRange())
+    if (uniformWords * 4 > ctx().maxStorageBufferRange())
       throw vk::Error("the uniform prologue of a batch needs " + std::to_string(uniformWords * 4) +
                       " bytes, more than the device's " +
-                      std::to_string(ctx_.maxStorageBufferRange()) + "-byte buffer limit");
+                      std::to_string(ctx().maxStorageBufferRange()) + "-byte buffer limit");
     size_t uniformBytes = std::max<size_t>(size_t(uniformWords) * 4, 16);
     if (uniformsBuf.size() < uniformBytes)
-      uniformsBuf = ctx_.createBuffer(uniformBytes, "uniforms");
+      uniformsBuf = ctx().createBuffer(uniformBytes, "uniforms");
     const vk::BufferRange bufs[9] = {gridBuf, pointsBuf, paramsBuf, lightsBuf,  listsBuf,
                                      matBuf,  spaceBuf,  msgBuf,    uniformsBuf};
     if (uniformWords > 0) {
@@ -790,9 +808,9 @@ void Renderer::renderWorld(const state::World& world) {
     hider->hide(*cl, batch);
     cl->endPass();
     auto ts = Clock::now();
-    ctx_.submit(*cl);
+    ctx().submit(*cl);
     st.hostMs["gpu wait"] += msSince(ts);
-    for (const vk::PassTime& p : ctx_.takePassTimes()) st.gpuMs[p.name] += p.ms;
+    for (const vk::PassTime& p : ctx().takePassTimes()) st.gpuMs[p.name] += p.ms;
     printfLost += flushPrintf(msgBuf, msgW.w.size(), fr.strings);
     st.grids += batchGrids.size();
     ++st.batches;
@@ -813,7 +831,7 @@ void Renderer::renderWorld(const state::World& world) {
   diceBuf = {};
   uniformsBuf = {};
   lastImage_ = hider->resolve();
-  for (const vk::PassTime& p : ctx_.takePassTimes()) st.gpuMs[p.name] += p.ms;
+  for (const vk::PassTime& p : ctx().takePassTimes()) st.gpuMs[p.name] += p.ms;
   hider::HiderStats hs = hider->stats();
   st.micropolygons = hs.micropolygons;
   st.samples = hs.samples;
@@ -852,7 +870,8 @@ void Renderer::renderWorld(const state::World& world) {
   }
   st.hostMs["display"] += msSince(t0);
   st.hostMs["frame"] += msSince(tFrame);
-  st.peakBytes = ctx_.memoryStats().peakBytes;
+  st.peakBytes = ctx().memoryStats().peakBytes;
+  st.device = ctx().deviceName();
   lastStats_ = st;
   ++frames_;
 }

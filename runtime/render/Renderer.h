@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <future>
 #include <map>
 #include <memory>
 #include <set>
@@ -44,6 +45,11 @@ struct FrameStats {
 class Renderer : public state::WorldRenderer {
  public:
   Renderer(vk::Context& ctx, RenderOptions options, state::DiagnosticSink diagnostics);
+  // A context still being created (the CLI starts the Vulkan driver at start-up): a frame's
+  // host work (primitives, shaders, splitting) runs while it loads, and waits for it at the
+  // first GPU step. A failed creation rethrows there.
+  Renderer(std::shared_future<vk::Context*> context, RenderOptions options,
+           state::DiagnosticSink diagnostics);
   ~Renderer() override;
   void renderWorld(const state::World& world) override;
 
@@ -63,7 +69,9 @@ class Renderer : public state::WorldRenderer {
   size_t flushPrintf(const vk::Buffer& messages, size_t capacityWords,
                      const std::vector<std::string>& strings);
 
-  vk::Context& ctx_;
+  vk::Context& ctx() const { return *context_.get(); }  // waits for it the first time
+
+  std::shared_future<vk::Context*> context_;
   RenderOptions options_;
   state::DiagnosticSink diagnostics_;
   ShaderLibrary library_;

@@ -29,3 +29,13 @@ set_tests_properties(tessera_cli.bad_rib_exit_status PROPERTIES WILL_FAIL TRUE)
 add_test(NAME tessera_cli.bad_rib_message COMMAND tessera ${CMAKE_CURRENT_SOURCE_DIR}/bad.rib)
 set_tests_properties(tessera_cli.bad_rib_message PROPERTIES
   PASS_REGULAR_EXPRESSION "bad.rib:3: error: .*bad.rib:4: error: ")
+
+# The context is created while the frame's host work runs: a device that does not exist still
+# gives the GPU error and exit status 3, after the primitives were split.
+add_test(NAME tessera_cli.unknown_device_message
+         COMMAND tessera --device no-such-device ${CMAKE_SOURCE_DIR}/bench/sphere_640x480.rib)
+set_tests_properties(tessera_cli.unknown_device_message PROPERTIES
+  PASS_REGULAR_EXPRESSION "tessera: GPU error: Vulkan: no device matches 'no-such-device'")
+add_test(NAME tessera_cli.unknown_device_status
+         COMMAND sh -c "\"$1\" --device no-such-device \"$2\"; test $? -eq 3" sh
+                 $<TARGET_FILE:tessera> ${CMAKE_SOURCE_DIR}/bench/sphere_640x480.rib)
