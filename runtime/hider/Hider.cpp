@@ -252,8 +252,15 @@ class HiderImpl final : public Hider {
 
     // ---- bands of output rows: sample rows = output rows + the filter margin ----
     const uint64_t rowSampleBytes = uint64_t(rw) * spp * kSampleBytes;
+    // Sample buffers live in memory already touched when it is there (the frame's point
+    // batches were released before resolve()): smaller bands cost a little more raster set-up,
+    // fresh pages cost the kernel's zeroing, 1-3 ms per MiB on the CI machines. Not below 8
+    // MiB, where the per-band set-up dominates.
+    const uint64_t reusable = uint64_t(ctx_.memoryStats().largestFreeBytes) * 3 / 4;
     const uint64_t sampleBudget = std::min<uint64_t>(
-        std::max<size_t>(opt_.sampleMemoryBytes, 1 << 20), maxBinding_ / kSampleBytes * 16);
+        {std::max<size_t>(opt_.sampleMemoryBytes, 1 << 20),
+         std::max<uint64_t>(reusable, std::min<size_t>(opt_.sampleMemoryBytes, 8 << 20)),
+         maxBinding_ / kSampleBytes * 16});
     const uint64_t maxEntries = maxBinding_ / 4;
     struct Band {
       uint32_t out0, out1;  // output rows (crop coordinates)

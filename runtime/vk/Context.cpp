@@ -1061,6 +1061,9 @@ MemoryStats ContextImpl::memoryStats() const {
   s.peakDeviceBytes = peakDeviceBytes_;
   s.blocks = blocks_.size();
   s.buffers = liveBuffers_;
+  for (const auto& b : blocks_)
+    for (const auto& [offset, bytes] : b->freeRanges)
+      s.largestFreeBytes = std::max<size_t>(s.largestFreeBytes, bytes);
   return s;
 }
 

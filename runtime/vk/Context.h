@@ -122,6 +122,9 @@ struct MemoryStats {
   size_t peakDeviceBytes = 0;  // maximum of deviceBytes
   size_t blocks = 0;           // VkDeviceMemory allocations now
   size_t buffers = 0;          // live buffers
+  // The largest free range of any block: a buffer up to this size reuses memory the process
+  // has touched before instead of fresh pages (which the kernel must zero first).
+  size_t largestFreeBytes = 0;
 };
 
 // Pipeline creation counters (added by the vk owner).

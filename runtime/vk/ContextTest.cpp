@@ -148,6 +148,7 @@ TEST_F(GpuTest, SubAllocatorReusesFreedRangesAndTracksPeak) {
     EXPECT_GE(ctx().memoryStats().deviceBytes, before.deviceBytes + (200u << 20));
   }
   const size_t kept = ctx().memoryStats().deviceBytes;
+  EXPECT_GE(ctx().memoryStats().largestFreeBytes, size_t(200u) << 20) << "the kept block is free";
   {
     Buffer a = ctx().createBuffer(120u << 20), b = ctx().createBuffer(70u << 20);
     EXPECT_EQ(ctx().memoryStats().deviceBytes, kept) << "both fit the kept block";
