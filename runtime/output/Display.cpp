@@ -15,6 +15,7 @@
 #include <future>
 #include <map>
 #include <mutex>
+#include <thread>
 #include <type_traits>
 
 #include "runtime/output/DisplayModule.h"
@@ -263,9 +264,9 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
   };
   // One pass over pixels (not samples): exposure, then quantize, per channel, straight into
   // the file's type for 8 bits (a float copy of a 1080p image is 33 MB of fresh memory).
-  auto fill = [&](auto* dst) {
+  auto fillRange = [&](auto* dst, size_t p0, size_t p1) {
     using T = std::remove_pointer_t<decltype(dst)>;
-    for (size_t p = 0; p < n; ++p) {
+    for (size_t p = p0; p < p1; ++p) {
       T* o = dst + p * nc;
       const float* c = &image.rgba[p * 4];
       uint32_t pid = uint32_t(p);
@@ -285,6 +286,19 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
             T(depthQ.one == 0 ? d : quant(std::isinf(d) ? depthQ.max : d, depthQ, seed, pid, 4));
       }
     }
+  };
+  // Pixels are independent (the dither noise is a hash of the pixel index): large images are
+  // cut into ranges on the machine's cores (a 1080p frame: 40-75 ms on one core).
+  auto fill = [&](auto* dst) {
+    const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
+    const size_t chunks = std::clamp<size_t>(n / 65536, 1, threads);
+    std::vector<std::future<void>> parts;
+    for (size_t c = 1; c < chunks; ++c)
+      parts.push_back(std::async(std::launch::async, [&, dst, c] {
+        fillRange(dst, n * c / chunks, n * (c + 1) / chunks);
+      }));
+    fillRange(dst, 0, n / chunks);
+    for (auto& f : parts) f.get();
   };
   if (bits == 8) {
     out.bytes.resize(n * nc);
