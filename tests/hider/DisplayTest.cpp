@@ -91,6 +91,31 @@ TEST_F(DisplayTest, TiffRgba8BitWithoutDitherRoundsToNearest) {
   EXPECT_EQ(files, 1);
 }
 
+// Large images are quantized in ranges on several threads (prepare()): every pixel still gets
+// its own value, undithered exactly the rounding, dithered within half a step of it.
+TEST_F(DisplayTest, LargeImagesQuantizeEveryPixelAcrossThreads) {
+  // 280k pixels: several ranges, whose boundaries do not fall on the black first column.
+  hider::Image im = gradient(700, 401);
+  DisplaySpec spec;
+  spec.mode = "rgba";
+  spec.colorQuantize = Quantize{255, 0, 255, 0};
+  PixelData plain = prepare(im, spec);
+  ASSERT_EQ(plain.bits, 8);
+  ASSERT_EQ(plain.channels.size(), 4u);
+  ASSERT_EQ(plain.bytes.size(), size_t(700) * 401 * 4);
+  for (size_t p = 0; p < size_t(700) * 401; ++p)
+    for (size_t c = 0; c < 4; ++c)
+      ASSERT_EQ(plain.bytes[p * 4 + c],
+                uint8_t(std::clamp(std::round(255.0f * im.rgba[p * 4 + c]), 0.0f, 255.0f)))
+          << p << " " << c;
+  spec.colorQuantize = Quantize{255, 0, 255, 0.5f};
+  PixelData dithered = prepare(im, spec);
+  PixelData again = prepare(im, spec);
+  EXPECT_EQ(dithered.bytes, again.bytes) << "the dither is a function of the pixel";
+  for (size_t i = 0; i < dithered.bytes.size(); ++i)
+    ASSERT_LE(std::abs(float(dithered.bytes[i]) - 255.0f * im.rgba[i]), 1.0f) << i;
+}
+
 TEST_F(DisplayTest, PngDefaultDitherStaysWithinHalfAStep) {
   hider::Image im = gradient(64, 16);
   DisplaySpec spec;
