@@ -151,6 +151,7 @@ int main(int argc, char** argv) {
       else
         sink(d);
     };
+    tessera::vk::Context::trimDriverLoading();  // before any thread starts
     LazyRenderer renderer(co, ro, renderSink, stats);
     for (const std::string& f : files) {
       tessera::state::GraphicsState gs(&renderer, sink);

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <unordered_map>
@@ -400,7 +401,21 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options) {
   return std::make_unique<ContextImpl>(options);
 }
 
+void Context::trimDriverLoading() {
+  setenv("NODEVICE_SELECT", "1", 0);
+  for (const char* v : {"VK_ICD_FILENAMES", "VK_DRIVER_FILES", "VK_ADD_DRIVER_FILES",
+                        "VK_LOADER_DRIVERS_SELECT", "VK_LOADER_DRIVERS_DISABLE"})
+    if (std::getenv(v)) return;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/dri", ec))
+    if (e.path().filename().string().rfind("renderD", 0) == 0) return;
+  for (const char* node : {"/dev/nvidia0", "/dev/nvidiactl", "/dev/dxg", "/dev/kfd"})
+    if (std::filesystem::exists(node, ec)) return;
+  setenv("VK_LOADER_DRIVERS_SELECT", "*lvp*,*swiftshader*", 0);
+}
+
 std::future<std::unique_ptr<Context>> Context::createAsync(const ContextOptions& options) {
+  trimDriverLoading();
   return std::async(std::launch::async, [options] { return Context::create(options); });
 }
 

@@ -146,6 +146,14 @@ class Context {
   // meanwhile (instance creation alone is ~70 ms on lavapipe: the driver's LLVM is loaded).
   // get() on the future rethrows create()'s Error.
   static std::future<std::unique_ptr<Context>> createAsync(const ContextOptions& options);
+  // Start-up: most of Vulkan's on a machine without a GPU is the loader mapping every installed
+  // driver (Mesa's Intel and AMD drivers pull in libdrm, wayland, xcb...) to ask each for
+  // devices, and Mesa's device-select layer parsing its configuration. Tessera chooses its
+  // device itself, so this skips that layer (NODEVICE_SELECT=1) and, where the machine has no
+  // GPU device node (/dev/dri/renderD*, /dev/nvidia*, /dev/dxg), loads only the CPU drivers
+  // (VK_LOADER_DRIVERS_SELECT). Variables the user set are left alone. Sets environment
+  // variables: call it before other threads start (createAsync does).
+  static void trimDriverLoading();
 
   virtual std::string deviceName() const = 0;
   virtual bool isSoftware() const = 0;  // lavapipe / CPU device

@@ -883,3 +883,22 @@ TEST(HostVector, LargeArraysAreHugePageAlignedAndHoldTheirValues) {
   small.assign(5u << 20, 3);  // from the heap to a mapping
   EXPECT_EQ(small[(5u << 20) - 1], 3);
 }
+
+// Start-up trimming of the Vulkan loader's work (Context::trimDriverLoading): the device-select
+// layer is skipped, and a driver choice the user made is never overridden.
+TEST(ContextStartup, TrimDriverLoadingKeepsTheUsersDriverChoice) {
+  const char* before = std::getenv("VK_LOADER_DRIVERS_SELECT");
+  const std::string saved = before ? before : "";
+  setenv("VK_LOADER_DRIVERS_SELECT", "*users-choice*", 1);
+  tessera::vk::Context::trimDriverLoading();
+  EXPECT_STREQ(std::getenv("VK_LOADER_DRIVERS_SELECT"), "*users-choice*");
+  ASSERT_NE(std::getenv("NODEVICE_SELECT"), nullptr);
+  if (before)
+    setenv("VK_LOADER_DRIVERS_SELECT", saved.c_str(), 1);
+  else
+    unsetenv("VK_LOADER_DRIVERS_SELECT");
+  // Whatever it chose, the default device still comes up.
+  tessera::vk::Context::trimDriverLoading();
+  auto ctx = tessera::vk::Context::create({});
+  EXPECT_FALSE(ctx->deviceName().empty());
+}
