@@ -108,10 +108,6 @@ class HiderImpl final : public Hider {
     setup_ = kernel(ctx_, "hide/setup.comp", "", 8, sizeof(SetupPush));
     bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
     bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
-    scan_ = kernel(ctx_, "hide/scan.comp", "", 2, sizeof(ScanPush));
-    scanAdd_ = kernel(ctx_, "hide/scan_add.comp", "", 2, sizeof(ScanPush));
-    rowOffsets_ = kernel(ctx_, "hide/row_offsets.comp", "", 2, sizeof(RowPush));
-    scatter_ = kernel(ctx_, "hide/scatter.comp", "", 4, sizeof(ScatterPush));
     const int spp = opt_.xsamples * opt_.ysamples;
     // The per-sample compositor is built when a frame has transparent candidates: its
     // pipeline is the costliest of the hider's (~50-100 ms on lavapipe) and opaque frames
@@ -243,7 +239,8 @@ class HiderImpl final : public Hider {
       cmd->endPass();
       RowPush rp{rw, rh, {0, 0}};
       vk::BufferRange rb[] = {offsets, rowOffsets};
-      cmd->dispatch(*rowOffsets_, rb, &rp, sizeof(rp), ceilDiv(uint64_t(rh) + 1, 64));
+      cmd->dispatch(lazy(rowOffsets_, "hide/row_offsets.comp", 2, sizeof(RowPush)), rb, &rp,
+                    sizeof(rp), ceilDiv(uint64_t(rh) + 1, 64));
       ctx_.submit(*cmd);
       ctx_.download(rowOffsets, rowStart.data(), rowStart.size() * 4);
     }
@@ -322,7 +319,8 @@ class HiderImpl final : public Hider {
       cmd->beginPass("hide.scatter");
       ScatterPush scp{rw, row0, row1, entryBase, uint32_t(numIds), {0, 0, 0}};
       vk::BufferRange scb[] = {rects, offsets, fillBuf, entries};
-      dispatch2D(*cmd, *scatter_, scb, &scp, sizeof(scp), ceilDiv(numIds, 256));
+      dispatch2D(*cmd, lazy(scatter_, "hide/scatter.comp", 4, sizeof(ScatterPush)), scb, &scp,
+                 sizeof(scp), ceilDiv(numIds, 256));
       cmd->endPass();
       cmd->barrier();
     };
@@ -524,13 +522,15 @@ class HiderImpl final : public Hider {
     const vk::Buffer& sums = keep.back();
     ScanPush push{uint32_t(n), {0, 0, 0}};
     vk::BufferRange b[] = {data, sums};
-    dispatch2D(cmd, *scan_, b, &push, sizeof(push), blocks);
+    dispatch2D(cmd, lazy(scan_, "hide/scan.comp", 2, sizeof(ScanPush)), b, &push, sizeof(push),
+               blocks);
     cmd.barrier();
     if (blocks > 1) {
       size_t level = keep.size() - 1;
       recordScan(cmd, keep[level], blocks, keep);
       vk::BufferRange b2[] = {data, keep[level]};
-      dispatch2D(cmd, *scanAdd_, b2, &push, sizeof(push), blocks);
+      dispatch2D(cmd, lazy(scanAdd_, "hide/scan_add.comp", 2, sizeof(ScanPush)), b2, &push,
+                 sizeof(push), blocks);
       cmd.barrier();
     }
   }
@@ -543,6 +543,13 @@ class HiderImpl final : public Hider {
   int regionX0_ = 0, regionY0_ = 0, regionW_ = 0, regionH_ = 0;
   size_t maxBinding_ = 0;
   uint32_t maxSlots_ = 0;
+  // The candidate-list kernels (prefix sum, row offsets, scatter) serve transparent
+  // micropolygons only: built the first time a frame has some, not for every opaque frame.
+  const vk::Pipeline& lazy(std::shared_ptr<vk::Pipeline>& slot, const char* path, uint32_t buffers,
+                           uint32_t pushBytes) {
+    if (!slot) slot = kernel(ctx_, path, "", buffers, pushBytes);
+    return *slot;
+  }
   const vk::Pipeline& sampleKernel() {
     if (!sample_)
       sample_ = kernel(ctx_, "hide/sample.comp", sampleDefines_, 10, sizeof(SamplePush));
