@@ -31,8 +31,10 @@ uint hideHash(uint x) {
 // Jittered stratified sample s (stratum s % xs, s / xs) of pixel (px, py), deterministic from
 // the seed and the pixel: pixel (px, py) + hideSampleOffset(hidePixelHash(px, py, seed), s).
 // Offsets lie strictly inside the pixel; without jitter samples sit at the stratum centres.
+// One round of the hash on a key unique per pixel (|px|, |py| < 32768) mixed with the seed:
+// the raster and filter passes evaluate it for every stratum they test.
 uint hidePixelHash(int px, int py, uint seed) {
-  return hideHash(seed ^ hideHash(uint(px) * 0x9E3779B1u ^ hideHash(uint(py) + 0x632BE5ABu)));
+  return hideHash((uint(px) + (uint(py) << 16)) ^ (seed * 0x9E3779B1u + 0x632BE5ABu));
 }
 // Sample s = sy * xs + sx: the callers pass the stratum (sx, sy) so that no lane divides.
 // `precise` everywhere: every kernel (opaque raster, resolve, layered compositor, filter)
