@@ -6,7 +6,7 @@
 // test reads only the first:
 //   verts0[v] = (raster x, raster y, camera z, Ci.r), verts1[v] = (Ci.g, Ci.b, Oi.r, Oi.g),
 //   verts2[v] = Oi.b, all float bits.
-// gridInfo[slot] = (nu, nv, flags (TSL_GRID_*), micropolygon count).
+// gridInfo[slot] = (nu, nv, flags (TSL_GRID_* | HIDE_GRID_TRANSPARENT), micropolygon count).
 
 #include "include/tessera/shading_abi.h"
 
@@ -18,6 +18,9 @@
 // when it is transparent somewhere (any corner Oi < HIDE_OPAQUE); the same bit marks rects.
 #define HIDE_ENTRY_TRANSPARENT 0x80000000u
 #define HIDE_RECT_TRANSPARENT 0x00008000u
+// gridInfo flag set by project.comp when some vertex of the grid has Oi < HIDE_OPAQUE: the
+// set-up pass reads the vertices' opacities only in such grids.
+#define HIDE_GRID_TRANSPARENT 0x80000000u
 
 uint hideHash(uint x) {
   x ^= x >> 16;

@@ -17,7 +17,9 @@ layout(std430, binding = 1) readonly buffer Points { float points[]; };
 layout(std430, binding = 2) writeonly buffer Verts0 { vec4 verts0[]; };
 layout(std430, binding = 3) writeonly buffer Verts1 { vec4 verts1[]; };
 layout(std430, binding = 4) writeonly buffer Verts2 { float verts2[]; };
-layout(std430, binding = 5) writeonly buffer GridInfo { uvec4 gridInfo[]; };
+// gridInfo[slot] as words (the host zeroed this batch's slots): x, y, w stored, the flags
+// (z) or-ed, with HIDE_GRID_TRANSPARENT from any vertex that is not opaque.
+layout(std430, binding = 5) buffer GridInfo { uint gridInfo[]; };
 
 layout(push_constant) uniform Push {
   vec4 row0, row1, row2, row3;  // cameraToRaster rows
@@ -33,7 +35,10 @@ void main() {
   if (k == 0u) {
     bool ok = grid.nu >= 2u && grid.nv >= 2u && n <= TSL_MAX_GRID_POINTS;
     uint mps = ok ? (grid.nu - 1u) * (grid.nv - 1u) : 0u;
-    gridInfo[slot] = uvec4(grid.nu, grid.nv, grid.flags, mps);
+    gridInfo[slot * 4u] = grid.nu;
+    gridInfo[slot * 4u + 1u] = grid.nv;
+    gridInfo[slot * 4u + 3u] = mps;
+    atomicOr(gridInfo[slot * 4u + 2u], grid.flags);
   }
   if (k >= n || n > TSL_MAX_GRID_POINTS) return;
   uint base = grid.dataBase + k;
@@ -52,6 +57,7 @@ void main() {
   // drops every micropolygon touching a vertex in front of the near plane anyway.
   if (!(w > 0.0)) r = vec2(uintBitsToFloat(0x7FC00000u));
   Oi = clamp(Oi, vec3(0.0), vec3(1.0));
+  if (any(lessThan(Oi, vec3(HIDE_OPAQUE)))) atomicOr(gridInfo[slot * 4u + 2u], HIDE_GRID_TRANSPARENT);
   uint v = slot * HIDE_POOL_VERTS + k;
   verts0[v] = vec4(r, P.z, Ci.r);
   verts1[v] = vec4(Ci.gb, Oi.rg);

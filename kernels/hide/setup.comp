@@ -64,8 +64,10 @@ void main() {
     vec2 rhi = min(floor(hi) - vec2(pc.rx0, pc.ry0), vec2(pc.rw - 1, pc.rh - 1));
     keep = keep && all(lessThanEqual(rlo, rhi));
     if (keep) {
-      bool transparent = pc.allLayered != 0u || !(opaque(v00) && opaque(v00 + 1u) &&
-                                                  opaque(v00 + nu) && opaque(v00 + nu + 1u));
+      bool transparent = pc.allLayered != 0u ||
+                         ((info.z & HIDE_GRID_TRANSPARENT) != 0u &&
+                          !(opaque(v00) && opaque(v00 + 1u) && opaque(v00 + nu) &&
+                            opaque(v00 + nu + 1u)));
       uvec2 l = uvec2(rlo), h = uvec2(rhi);
       rect = uvec2(l.x | (l.y << 16), h.x | (h.y << 16) | (transparent ? HIDE_RECT_TRANSPARENT : 0u));
       if (transparent)

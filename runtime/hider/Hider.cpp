@@ -161,6 +161,9 @@ class HiderImpl final : public Hider {
     ProjectPush push{};
     std::memcpy(push.rows, opt_.camera.cameraToRaster.data(), sizeof(push.rows));
     push.numGrids = batch.numGrids;
+    // project.comp or-s the flags into the batch's gridInfo entries.
+    commands.fill(gridInfo_, size_t(slots_) * 16, size_t(batch.numGrids) * 16, 0);
+    commands.barrier();
     commands.beginPass("hide.project");
     for (uint32_t done = 0; done < batch.numGrids;) {
       uint32_t n = std::min<uint32_t>(batch.numGrids - done, 65535u);
