@@ -12,6 +12,7 @@ packages=(
   mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers vulkan-tools
   glslang-dev glslang-tools spirv-tools
   libglm-dev libopenimageio-dev openimageio-tools libosd-dev zlib1g-dev libtiff-dev
+  libdeflate-dev
 )
 
 missing=()

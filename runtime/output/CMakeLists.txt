@@ -13,9 +13,13 @@ set_target_properties(tessera_display_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_P
 # The "tiff"/"file" displays (the default) have their own module on libtiff alone
 # (DisplayTiff.cpp says why).
 find_package(TIFF REQUIRED)
+# libdeflate (libtiff's own deflate codec on Debian): the module encodes integer strips on all
+# cores with it and hands libtiff raw strips.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 add_library(tessera_display_tiff MODULE DisplayTiff.cpp)
 target_include_directories(tessera_display_tiff PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(tessera_display_tiff PRIVATE TIFF::TIFF)
+target_link_libraries(tessera_display_tiff PRIVATE TIFF::TIFF PkgConfig::LIBDEFLATE Threads::Threads)
 set_target_properties(tessera_display_tiff PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 

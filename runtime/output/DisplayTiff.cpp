@@ -6,13 +6,17 @@
 // writer makes: contiguous samples, RGB (or min-is-black) plus extra samples with associated
 // (premultiplied) alpha, data window origin in XPOSITION/YPOSITION with unit resolution, full
 // size in the PIXAR_IMAGEFULL* tags, deflate with a predictor.
+#include <libdeflate.h>
 #include <tiffio.h>
 
 #include <algorithm>
 #include <cstdarg>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <future>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "runtime/output/DisplayModule.h"
@@ -26,6 +30,67 @@ void onTiffError(const char* module, const char* fmt, va_list ap) {
   char buf[512];
   std::vsnprintf(buf, sizeof buf, fmt, ap);
   lastTiffError = std::string(module ? module : "libtiff") + ": " + buf;
+}
+
+// The deflate level of the strips: most of level 6's size at a third of its time.
+constexpr int kDeflateLevel = 4;
+
+// Integer strips (8 and 16 bits) are encoded here on all cores and written raw, byte for byte
+// what libtiff's own codec would store: each row horizontally differenced per channel
+// (TIFF predictor 2, in the machine's byte order, which is the file's), then one zlib stream
+// (COMPRESSION_ADOBE_DEFLATE). libtiff encodes strips one after the other on one core: 40-50
+// ms of a 1080p frame's display.
+template <class T>
+void differenceRows(unsigned char* strip, uint32_t rows, size_t rowSamples, int channels) {
+  for (uint32_t r = 0; r < rows; ++r) {
+    T* p = reinterpret_cast<T*>(strip) + r * rowSamples;
+    for (size_t i = rowSamples; i-- > size_t(channels);) p[i] = T(p[i] - p[i - size_t(channels)]);
+  }
+}
+
+bool writeIntegerStrips(TIFF* tif, const unsigned char* src, size_t rowBytes, uint32_t height,
+                        uint32_t rowsPerStrip, int channels, int bits) {
+  const uint32_t strips = (height + rowsPerStrip - 1) / rowsPerStrip;
+  std::vector<std::vector<unsigned char>> encoded(strips);
+  std::vector<char> failed(strips, 0);
+  auto encode = [&](uint32_t first, uint32_t step) {
+    libdeflate_compressor* c = libdeflate_alloc_compressor(kDeflateLevel);
+    if (!c) {
+      for (uint32_t s = first; s < strips; s += step) failed[s] = 1;
+      return;
+    }
+    std::vector<unsigned char> rows;
+    for (uint32_t s = first; s < strips; s += step) {
+      const uint32_t y = s * rowsPerStrip, h = std::min(rowsPerStrip, height - y);
+      rows.assign(src + y * rowBytes, src + (y + h) * rowBytes);
+      const size_t rowSamples = rowBytes / size_t(bits / 8);
+      if (bits == 8)
+        differenceRows<uint8_t>(rows.data(), h, rowSamples, channels);
+      else
+        differenceRows<uint16_t>(rows.data(), h, rowSamples, channels);
+      encoded[s].resize(libdeflate_zlib_compress_bound(c, rows.size()));
+      size_t n = libdeflate_zlib_compress(c, rows.data(), rows.size(), encoded[s].data(),
+                                          encoded[s].size());
+      encoded[s].resize(n);
+      failed[s] = n == 0;
+    }
+    libdeflate_free_compressor(c);
+  };
+  const uint32_t threads =
+      std::clamp<uint32_t>(std::thread::hardware_concurrency(), 1, std::min<uint32_t>(strips, 8));
+  std::vector<std::future<void>> workers;
+  for (uint32_t t = 1; t < threads; ++t)
+    workers.push_back(std::async(std::launch::async, encode, t, threads));
+  encode(0, threads);
+  for (auto& w : workers) w.get();
+  for (uint32_t s = 0; s < strips; ++s) {
+    if (failed[s]) {
+      lastTiffError = "deflate failed on strip " + std::to_string(s);
+      return false;
+    }
+    if (TIFFWriteRawStrip(tif, s, encoded[s].data(), tmsize_t(encoded[s].size())) < 0) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -71,7 +136,7 @@ extern "C" __attribute__((visibility("default"))) int tessera_display_write(
   TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, rows);
   TIFFSetField(tif, TIFFTAG_COMPRESSION, COMPRESSION_ADOBE_DEFLATE);
   TIFFSetField(tif, TIFFTAG_PREDICTOR, bits == 32 ? PREDICTOR_FLOATINGPOINT : PREDICTOR_HORIZONTAL);
-  TIFFSetField(tif, TIFFTAG_ZIPQUALITY, 4);  // most of level 6's size at a third of its time
+  TIFFSetField(tif, TIFFTAG_ZIPQUALITY, kDeflateLevel);
   TIFFSetField(tif, TIFFTAG_SOFTWARE, "Tessera");
   // Data window within the full image (crop windows), as OpenImageIO writes and reads it.
   TIFFSetField(tif, TIFFTAG_RESOLUTIONUNIT, RESUNIT_NONE);
@@ -87,15 +152,20 @@ extern "C" __attribute__((visibility("default"))) int tessera_display_write(
     TIFFSetField(tif, TIFFTAG_PIXAR_IMAGEFULLLENGTH, uint32_t(image->fullHeight));
   }
 
-  // The predictor works in place on the strip buffer, so strips are written from a copy.
   const size_t rowBytes = size_t(image->width) * size_t(n) * size_t(bits / 8);
   const auto* src = static_cast<const unsigned char*>(image->pixels);
-  std::vector<unsigned char> strip;
   bool ok = true;
-  for (uint32_t y = 0, s = 0; ok && y < uint32_t(image->height); y += rows, ++s) {
-    uint32_t h = std::min<uint32_t>(rows, uint32_t(image->height) - y);
-    strip.assign(src + y * rowBytes, src + (y + h) * rowBytes);
-    ok = TIFFWriteEncodedStrip(tif, s, strip.data(), tmsize_t(strip.size())) >= 0;
+  if (bits != 32) {
+    ok = writeIntegerStrips(tif, src, rowBytes, uint32_t(image->height), rows, n, bits);
+  } else {
+    // Floats go through libtiff's codec (its floating-point predictor), which works in place
+    // on the strip buffer: strips are written from a copy.
+    std::vector<unsigned char> strip;
+    for (uint32_t y = 0, s = 0; ok && y < uint32_t(image->height); y += rows, ++s) {
+      uint32_t h = std::min<uint32_t>(rows, uint32_t(image->height) - y);
+      strip.assign(src + y * rowBytes, src + (y + h) * rowBytes);
+      ok = TIFFWriteEncodedStrip(tif, s, strip.data(), tmsize_t(strip.size())) >= 0;
+    }
   }
   if (ok) ok = TIFFFlush(tif) == 1;
   TIFFClose(tif);

@@ -116,6 +116,31 @@ TEST_F(DisplayTest, LargeImagesQuantizeEveryPixelAcrossThreads) {
     ASSERT_LE(std::abs(float(dithered.bytes[i]) - 255.0f * im.rgba[i]), 1.0f) << i;
 }
 
+// The tiff module encodes integer strips itself (predictor and deflate on several threads,
+// raw strips to libtiff): an image of several strips reads back exactly, at 8 and 16 bits.
+TEST_F(DisplayTest, TiffIntegerStripsOfSeveralThreadsReadBackExactly) {
+  hider::Image im = gradient(301, 203);  // 4 strips of 64 rows, the last one short
+  for (float one : {255.0f, 65535.0f}) {
+    DisplaySpec spec;
+    spec.name = (dir_ / ("strips" + std::to_string(int(one)) + ".tif")).string();
+    spec.type = "tiff";
+    spec.mode = "rgba";
+    spec.colorQuantize = Quantize{one, 0, one, 0.5f};
+    PixelData expected = prepare(im, spec);
+    writeDisplay(im, spec);
+    Read r = read(spec.name);
+    ASSERT_EQ(r.spec.width, 301);
+    ASSERT_EQ(r.spec.height, 203);
+    ASSERT_EQ(r.spec.nchannels, 4);
+    EXPECT_EQ(r.spec.format, one == 255.0f ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16);
+    ASSERT_EQ(r.pixels.size(), size_t(301) * 203 * 4);
+    for (size_t i = 0; i < r.pixels.size(); ++i) {
+      float want = one == 255.0f ? float(expected.bytes[i]) : expected.values[i];
+      ASSERT_EQ(std::lround(r.pixels[i] * one), std::lround(want)) << one << " " << i;
+    }
+  }
+}
+
 TEST_F(DisplayTest, PngDefaultDitherStaysWithinHalfAStep) {
   hider::Image im = gradient(64, 16);
   DisplaySpec spec;
