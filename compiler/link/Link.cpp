@@ -8,7 +8,6 @@
 #include <set>
 #include <sstream>
 
-
 #include "compiler/codegen/Codegen.h"
 #include "compiler/frontend/Lexer.h"
 #include "compiler/frontend/Parser.h"

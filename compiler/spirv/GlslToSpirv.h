@@ -17,7 +17,7 @@ struct GlslOptions {
   // code). lavapipe builds the pipeline of such a module 2-3x faster (shading groups: 50-60
   // ms -> about 20 ms) for a fraction of the performance list's compile time.
   bool quickOptimize = false;
-  bool useCache = true;         // cache directory: see cacheDirectory()
+  bool useCache = true;  // cache directory: see cacheDirectory()
 };
 
 struct GlslResult {
