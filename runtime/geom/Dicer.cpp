@@ -47,13 +47,13 @@ std::vector<RowBinding> builtinRows(const Primitive& prim) {
   // Cs and Os always have a row (the dice kernels write no default of their own: stores are
   // most of dicing); without attributes they are white and opaque, the RISpec defaults.
   if (!hasCs) {
-    const std::array<float, 3> c = prim.attributes ? prim.attributes->color
-                                                   : std::array<float, 3>{1, 1, 1};
+    const std::array<float, 3> c =
+        prim.attributes ? prim.attributes->color : std::array<float, 3>{1, 1, 1};
     rows.push_back({nullptr, TSL_ROW_CS, {c[0], c[1], c[2]}});
   }
   if (!hasOs) {
-    const std::array<float, 3> o = prim.attributes ? prim.attributes->opacity
-                                                   : std::array<float, 3>{1, 1, 1};
+    const std::array<float, 3> o =
+        prim.attributes ? prim.attributes->opacity : std::array<float, 3>{1, 1, 1};
     rows.push_back({nullptr, TSL_ROW_OS, {o[0], o[1], o[2]}});
   }
   return rows;
