@@ -546,17 +546,15 @@ class HiderImpl final : public Hider {
   int regionX0_ = 0, regionY0_ = 0, regionW_ = 0, regionH_ = 0;
   size_t maxBinding_ = 0;
   uint32_t maxSlots_ = 0;
-  // The candidate-list kernels (prefix sum, row offsets, scatter) serve transparent
-  // micropolygons only: built the first time a frame has some, not for every opaque frame.
+  // The kernels of transparent micropolygons (prefix sum, row offsets, scatter, the layered
+  // compositor) are built the first time a frame has some, not for every opaque frame.
   const vk::Pipeline& lazy(std::shared_ptr<vk::Pipeline>& slot, const char* path, uint32_t buffers,
-                           uint32_t pushBytes) {
-    if (!slot) slot = kernel(ctx_, path, "", buffers, pushBytes);
+                           uint32_t pushBytes, const std::string& defines = "") {
+    if (!slot) slot = kernel(ctx_, path, defines, buffers, pushBytes);
     return *slot;
   }
   const vk::Pipeline& sampleKernel() {
-    if (!sample_)
-      sample_ = kernel(ctx_, "hide/sample.comp", sampleDefines_, 10, sizeof(SamplePush));
-    return *sample_;
+    return lazy(sample_, "hide/sample.comp", 10, sizeof(SamplePush), sampleDefines_);
   }
   std::string sampleDefines_;
   std::shared_ptr<vk::Pipeline> project_, setup_, scan_, scanAdd_, rowOffsets_, scatter_, sample_,
