@@ -8,6 +8,7 @@
 //   a dispatch + submit costs a few Vulkan calls, not object creation;
 // - pipelines are memoised by SPIR-V hash and built through a VkPipelineCache saved on disk.
 #include "runtime/vk/Context.h"
+#include "runtime/vk/HostVector.h"
 
 #include <sys/mman.h>
 #include <vulkan/vulkan.h>
@@ -124,22 +125,6 @@ const char* deviceTypeName(VkPhysicalDeviceType t) {
     default:
       return "other";
   }
-}
-
-// lavapipe's device memory is ordinary process memory, first touched by our uploads or by
-// the GPU threads. On VMs a 4 KiB page fault can cost ~30 us (~130 MB/s, measured on the CI
-// machine); with transparent huge pages the same first touch runs at memset speed (100x).
-// Advisory only: ignored where THP is off or the range is not anonymous memory.
-void adviseHugePages(void* p, VkDeviceSize bytes) {
-#ifdef MADV_HUGEPAGE
-  constexpr uintptr_t kHuge = 2u << 20;
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHuge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-  (void)p;
-  (void)bytes;
-#endif
 }
 
 constexpr VkDeviceSize kBlockSize = 64ull << 20;       // standard sub-allocation block
@@ -966,6 +951,9 @@ Allocation ContextImpl::allocate(const VkMemoryRequirements& req, uint32_t memor
       fail(r, "vkMapMemory");
     }
     block->mapped = static_cast<char*>(p);
+    // lavapipe's device memory is ordinary process memory, first touched by our uploads or by
+    // the GPU threads: on VMs a 4 KiB page fault costs ~30 us, huge pages make that first
+    // touch run at memset speed (vk::adviseHugePages, shared with HostVector).
     if (properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) adviseHugePages(p, block->size);
   }
   if (size < block->size) block->freeRanges[size] = block->size - size;

@@ -10,10 +10,25 @@
 #include <sys/mman.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <new>
 #include <vector>
 
 namespace tessera::vk {
+
+// Advises the whole 2 MiB-aligned pages inside [p, p + bytes) for transparent huge pages (only
+// whole, aligned huge pages can be backed so); advice only, failure leaves 4 KiB pages.
+inline void adviseHugePages(void* p, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
 
 template <class T>
 struct LargePageAllocator {
@@ -40,9 +55,7 @@ struct LargePageAllocator {
     if (p > base) ::munmap(base, size_t(p - base));
     if (base + size + kHugePage > p + size)
       ::munmap(p + size, size_t(base + size + kHugePage - (p + size)));
-#ifdef MADV_HUGEPAGE
-    ::madvise(p, size, MADV_HUGEPAGE);  // advice only: failure leaves 4 KiB pages
-#endif
+    adviseHugePages(p, size);
     return reinterpret_cast<T*>(p);
   }
   void deallocate(T* p, size_t n) noexcept {
@@ -58,9 +71,7 @@ struct LargePageAllocator {
   }
 
  private:
-  static size_t roundUp(size_t bytes) {
-    return (bytes + kHugePage - 1) / kHugePage * kHugePage;
-  }
+  static size_t roundUp(size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
 };
 
 template <class T>
