@@ -35,11 +35,9 @@ class LazyRenderer : public tessera::state::WorldRenderer {
  public:
   LazyRenderer(const tessera::vk::ContextOptions& o, tessera::render::RenderOptions ro,
                tessera::state::DiagnosticSink sink, bool stats)
-      : context_(std::async(std::launch::async,
-                            [this, o] {
-                              owned_ = tessera::vk::Context::create(o);
-                              return owned_.get();
-                            })
+      : owned_(tessera::vk::Context::createAsync(o).share()),
+        // The renderer's view of it: resolved by the first thread that waits for it.
+        context_(std::async(std::launch::deferred, [owned = owned_] { return owned.get().get(); })
                      .share()),
         options_(std::move(ro)),
         sink_(std::move(sink)),
@@ -71,20 +69,24 @@ class LazyRenderer : public tessera::state::WorldRenderer {
   size_t errors() const { return renderer_ ? renderer_->errorCount() : 0; }
   // Writes the pipeline cache so the next run starts warm.
   void finish() {
-    if (ready()) owned_->savePipelineCache();
+    if (tessera::vk::Context* c = created()) c->savePipelineCache();
   }
   ~LazyRenderer() override {
     renderer_.reset();
     if (preload_.valid()) preload_.wait();
-    if (ready()) owned_->savePipelineCache();
+    if (tessera::vk::Context* c = created()) c->savePipelineCache();
   }
 
  private:
-  bool ready() const {
-    context_.wait();  // the creating thread has finished with owned_
-    return owned_ != nullptr;
+  // The context once created; null when creation failed (the renderer reported it).
+  tessera::vk::Context* created() const {
+    try {
+      return owned_.get().get();
+    } catch (...) {
+      return nullptr;
+    }
   }
-  std::unique_ptr<tessera::vk::Context> owned_;  // set by the creating thread
+  std::shared_future<std::unique_ptr<tessera::vk::Context>> owned_;
   std::shared_future<tessera::vk::Context*> context_;
   std::future<void> preload_;
   std::unique_ptr<tessera::render::Renderer> renderer_;
@@ -151,7 +153,8 @@ int main(int argc, char** argv) {
       else
         sink(d);
     };
-    tessera::vk::Context::trimDriverLoading();  // before any thread starts
+    // Starts the Vulkan context (Context::createAsync trims the driver loading first, before
+    // any other thread exists).
     LazyRenderer renderer(co, ro, renderSink, stats);
     for (const std::string& f : files) {
       tessera::state::GraphicsState gs(&renderer, sink);

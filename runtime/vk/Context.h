@@ -144,7 +144,8 @@ class Context {
   static std::unique_ptr<Context> create(const ContextOptions& options);
   // Added by the vk owner: starts create() on another thread so the caller can parse input
   // meanwhile (instance creation alone is ~70 ms on lavapipe: the driver's LLVM is loaded).
-  // get() on the future rethrows create()'s Error.
+  // get() on the future rethrows create()'s Error. Calls trimDriverLoading() first, in the
+  // caller's thread.
   static std::future<std::unique_ptr<Context>> createAsync(const ContextOptions& options);
   // Start-up: most of Vulkan's on a machine without a GPU is the loader mapping every installed
   // driver (Mesa's Intel and AMD drivers pull in libdrm, wayland, xcb...) to ask each for
