@@ -19,20 +19,16 @@ fi
 a="$(cd "$1" && pwd)/bin/tessera"
 b="$(cd "$2" && pwd)/bin/tessera"
 runs="${3:-7}"
-for t in "$a" "$b"; do
-  [ -x "$t" ] || { echo "compare: $t is missing (build it first)" >&2; exit 1; }
-done
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
+source "$here/common.sh"
+require_executables "$a" "$b"
+enter_scratch
 
-now() { date +%s.%N; }
 stat_of() {  # stat_of FILE: "median min" of the numbers in FILE
   sort -n "$1" | awk '{v[NR] = $1} END {printf "%.3f %.3f", v[int((NR + 1) / 2)], v[1]}'
 }
 
 printf "%-18s %10s %10s %10s %10s %8s\n" scene "A median" "A min" "B median" "B min" "A/B"
-for scene in sphere_640x480 sphere_1920x1080 spheres_20x20; do
+for scene in "${bench_scenes[@]}"; do
   rib="$here/$scene.rib"
   "$a" "$rib" > /dev/null && "$b" "$rib" > /dev/null  # warm both caches
   : > a.txt

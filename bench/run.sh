@@ -13,21 +13,17 @@ here="$(cd "$(dirname "$0")" && pwd)"
 build="$(cd "${1:-$here/../build}" && pwd)"
 tessera="$build/bin/tessera"
 bare="$build/bin/tessera_bench_bare"
-for b in "$tessera" "$bare"; do
-  [ -x "$b" ] || { echo "bench: $b is missing (build the project first)" >&2; exit 1; }
-done
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
+source "$here/common.sh"
+require_executables "$tessera" "$bare"
+enter_scratch
 
-now() { date +%s.%N; }
 field() {  # field NAME FILE: the number after "NAME " on the gpu/host lines or the counters
   grep -oE "(^| )$1:? [0-9.]+" "$2" | head -1 | grep -oE "[0-9.]+$" || echo 0
 }
 
 printf "%-22s %8s %8s %8s %8s %8s %10s %10s %10s %6s\n" scene "wall s" "dice ms" "shade ms" \
   "hide ms" "filt ms" "Mmpoly/s" "Mshade/s" "bare M/s" ratio
-for scene in sphere_640x480 sphere_1920x1080 spheres_20x20; do
+for scene in "${bench_scenes[@]}"; do
   rib="$here/$scene.rib"
   "$tessera" "$rib" > /dev/null  # warm the SPIR-V and pipeline caches
   walls=()
