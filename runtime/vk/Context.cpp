@@ -161,6 +161,19 @@ struct Buffer::Impl {
   VkBuffer buffer = VK_NULL_HANDLE;
   Allocation allocation;
   size_t bytes = 0;
+  // Texel views bound so far (BindingKind), made on first use and kept for the buffer's life:
+  // a few per buffer (one per distinct range and format).
+  struct View {
+    VkDeviceSize offset, range;
+    VkFormat format;
+    VkBufferView view;
+  };
+  std::mutex viewMutex;
+  std::vector<View> views;
+  void destroyViews(VkDevice device) noexcept {
+    for (const View& v : views) vkDestroyBufferView(device, v.view, nullptr);
+    views.clear();
+  }
   char* mapped() const {
     return allocation.block->mapped ? allocation.block->mapped + allocation.offset : nullptr;
   }
@@ -173,7 +186,8 @@ struct PipelineLayout {
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
   uint32_t numBuffers = 0;
-  uint32_t pushRangeBytes = 0;  // multiple of 4
+  std::vector<BindingKind> kinds;  // one per binding
+  uint32_t pushRangeBytes = 0;     // multiple of 4
 };
 
 class PipelineImpl final : public Pipeline {
@@ -240,6 +254,15 @@ class ContextImpl final : public Context {
     return static_cast<size_t>(properties_.limits.minStorageBufferOffsetAlignment);
   }
   size_t maxStorageBufferRange() const override { return properties_.limits.maxStorageBufferRange; }
+  size_t texelBufferOffsetAlignment() const override {
+    return std::max<size_t>(properties_.limits.minTexelBufferOffsetAlignment, 4);
+  }
+  size_t maxTexelBufferElements() const override {
+    return properties_.limits.maxTexelBufferElements;
+  }
+  // The texel view of `range` of `buffer` in `format`, made on first use (see Buffer::Impl).
+  VkBufferView texelView(Buffer::Impl& buffer, VkDeviceSize offset, VkDeviceSize range,
+                         VkFormat format);
   uint32_t maxWorkGroupCount(int axis) const override {
     return properties_.limits.maxComputeWorkGroupCount[std::clamp(axis, 0, 2)];
   }
@@ -286,7 +309,7 @@ class ContextImpl final : public Context {
   uint32_t memoryTypeFor(uint32_t typeBits, bool forStaging) const;
   Allocation allocate(const VkMemoryRequirements& req, uint32_t memoryType);
   void freeAllocation(const Allocation& a);
-  const PipelineLayout& layoutFor(uint32_t numBuffers, uint32_t pushBytes);
+  const PipelineLayout& layoutFor(const std::vector<BindingKind>& kinds, uint32_t pushBytes);
   void submitAndWait(Frame& frame, const char* what);
   void submitFrame(Frame& frame, const char* what);
   void waitFrame(Frame& frame);
@@ -327,7 +350,10 @@ class ContextImpl final : public Context {
   void detachBuffers() noexcept {
     std::lock_guard lock(memoryMutex_);
     for (Buffer::Impl* impl : liveImpls_) {
-      if (!hung_) vkDestroyBuffer(device_, impl->buffer, nullptr);
+      if (!hung_) {
+        impl->destroyViews(device_);
+        vkDestroyBuffer(device_, impl->buffer, nullptr);
+      }
       impl->context = nullptr;
     }
     liveImpls_.clear();
@@ -340,7 +366,7 @@ class ContextImpl final : public Context {
   // Pipelines
   mutable std::mutex pipelineMutex_;
   std::unordered_map<uint64_t, std::shared_ptr<PipelineImpl>> pipelines_;
-  std::map<std::pair<uint32_t, uint32_t>, std::unique_ptr<PipelineLayout>> layouts_;
+  std::map<std::pair<std::vector<BindingKind>, uint32_t>, std::unique_ptr<PipelineLayout>> layouts_;
   PipelineStats pipelineStats_;
   VkPipelineCache pipelineCache_ = VK_NULL_HANDLE;
   std::string pipelineCachePath_;
@@ -1000,7 +1026,8 @@ Buffer ContextImpl::createBuffer(size_t bytes, const char* debugName) {
   auto info = vkStruct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
   info.size = std::max<size_t>(bytes, 16);  // Vulkan has no empty buffers
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-               VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
+               VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+               VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   auto impl = std::make_unique<Buffer::Impl>();
   impl->context = this;
@@ -1048,11 +1075,28 @@ void ContextImpl::releaseBuffer(Buffer::Impl* impl) noexcept {
     liveImpls_.erase(impl);
   }
   if (hung_) return;  // the GPU may still write it
+  impl->destroyViews(device_);
   vkDestroyBuffer(device_, impl->buffer, nullptr);
   freeAllocation(impl->allocation);
   std::lock_guard lock(memoryMutex_);
   currentBytes_ -= impl->allocation.size;
   --liveBuffers_;
+}
+
+VkBufferView ContextImpl::texelView(Buffer::Impl& buffer, VkDeviceSize offset, VkDeviceSize range,
+                                    VkFormat format) {
+  std::lock_guard lock(buffer.viewMutex);
+  for (const auto& v : buffer.views)
+    if (v.offset == offset && v.range == range && v.format == format) return v.view;
+  auto info = vkStruct<VkBufferViewCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO);
+  info.buffer = buffer.buffer;
+  info.format = format;
+  info.offset = offset;
+  info.range = range;
+  VkBufferView view = VK_NULL_HANDLE;
+  check(vkCreateBufferView(device_, &info, nullptr, &view), "vkCreateBufferView");
+  buffer.views.push_back({offset, range, format, view});
+  return view;
 }
 
 MemoryStats ContextImpl::memoryStats() const {
@@ -1186,18 +1230,23 @@ Buffer::~Buffer() {
 // ---------------------------------------------------------------------------------------------
 // Pipelines
 
-const PipelineLayout& ContextImpl::layoutFor(uint32_t numBuffers, uint32_t pushBytes) {
+const PipelineLayout& ContextImpl::layoutFor(const std::vector<BindingKind>& kinds,
+                                             uint32_t pushBytes) {
   // Called with pipelineMutex_ held.
   const uint32_t pushRange = (pushBytes + 3) / 4 * 4;
-  auto& slot = layouts_[{numBuffers, pushRange}];
+  const uint32_t numBuffers = static_cast<uint32_t>(kinds.size());
+  auto& slot = layouts_[{kinds, pushRange}];
   if (slot) return *slot;
   auto layout = std::make_unique<PipelineLayout>();
   layout->numBuffers = numBuffers;
+  layout->kinds = kinds;
   layout->pushRangeBytes = pushRange;
   std::vector<VkDescriptorSetLayoutBinding> bindings(numBuffers);
   for (uint32_t i = 0; i < numBuffers; ++i) {
     bindings[i].binding = i;
-    bindings[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    bindings[i].descriptorType = kinds[i] == BindingKind::Storage
+                                     ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
+                                     : VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     bindings[i].descriptorCount = 1;
     bindings[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
   }
@@ -1238,10 +1287,16 @@ std::shared_ptr<Pipeline> ContextImpl::pipeline(const PipelineDesc& desc) {
   if (desc.numBuffers > maxBuffers)
     throw Error(label + ": " + std::to_string(desc.numBuffers) +
                 " storage buffers exceed the device limit of " + std::to_string(maxBuffers));
+  if (!desc.bindingKinds.empty() && desc.bindingKinds.size() != desc.numBuffers)
+    throw Error(label + ": " + std::to_string(desc.bindingKinds.size()) + " binding kinds for " +
+                std::to_string(desc.numBuffers) + " bindings");
+  std::vector<BindingKind> kinds = desc.bindingKinds;
+  kinds.resize(desc.numBuffers, BindingKind::Storage);
 
   uint64_t key = spirv::hash64(desc.spirv.data(), desc.spirv.size() * 4);
   const uint32_t shape[2] = {desc.numBuffers, desc.pushConstantBytes};
   key = spirv::hash64(shape, sizeof shape, key);
+  key = spirv::hash64(kinds.data(), kinds.size(), key);
   const PipelineLayout* layout;
   {
     std::lock_guard lock(pipelineMutex_);
@@ -1249,7 +1304,7 @@ std::shared_ptr<Pipeline> ContextImpl::pipeline(const PipelineDesc& desc) {
       ++pipelineStats_.memoHits;
       return it->second;
     }
-    layout = &layoutFor(desc.numBuffers, desc.pushConstantBytes);
+    layout = &layoutFor(kinds, desc.pushConstantBytes);
   }
 
   // Built outside the lock so threads compile different pipelines in parallel
@@ -1394,12 +1449,14 @@ VkQueryPool ContextImpl::queryPoolFor(Frame& frame, uint32_t query) {
 VkDescriptorSet ContextImpl::allocateSet(Frame& frame, const PipelineLayout& layout) {
   for (;;) {
     if (frame.descriptorPoolInUse == frame.descriptorPools.size()) {
-      VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerDescriptorPool * 8};
+      const VkDescriptorPoolSize sizes[2] = {
+          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerDescriptorPool * 8},
+          {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kSetsPerDescriptorPool * 4}};
       auto info =
           vkStruct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
       info.maxSets = kSetsPerDescriptorPool;
-      info.poolSizeCount = 1;
-      info.pPoolSizes = &size;
+      info.poolSizeCount = 2;
+      info.pPoolSizes = sizes;
       VkDescriptorPool pool = VK_NULL_HANDLE;
       check(vkCreateDescriptorPool(device_, &info, nullptr, &pool), "vkCreateDescriptorPool");
       frame.descriptorPools.push_back(pool);
@@ -1543,12 +1600,14 @@ class CommandListImpl final : public CommandList {
     const PipelineLayout& layout = *pipe->layout;
     const auto& limits = ctx_.properties_.limits;
     infos_.resize(buffers.size());
+    views_.assign(buffers.size(), VK_NULL_HANDLE);
     for (size_t i = 0; i < buffers.size(); ++i) {
       const BufferRange& range = buffers[i];
       if (!range.buffer || !range.buffer->impl())
         throw Error("dispatch '" + name + "': binding " + std::to_string(i) + " has no buffer");
       const size_t size = range.buffer->size();
-      if (range.offset % limits.minStorageBufferOffsetAlignment != 0)
+      if (layout.kinds[i] == BindingKind::Storage &&
+          range.offset % limits.minStorageBufferOffsetAlignment != 0)
         throw Error("dispatch '" + name + "': binding " + std::to_string(i) + " offset " +
                     std::to_string(range.offset) + " is not a multiple of " +
                     std::to_string(limits.minStorageBufferOffsetAlignment));
@@ -1557,6 +1616,10 @@ class CommandListImpl final : public CommandList {
                     " range is outside its buffer of " + std::to_string(size) + " bytes");
       size_t offset = range.offset;
       size_t bytes = range.size == ~size_t(0) ? size - range.offset : range.size;
+      if (layout.kinds[i] != BindingKind::Storage) {
+        bindTexel(name, i, *range.buffer->impl(), offset, bytes, layout.kinds[i]);
+        continue;
+      }
       if (bytes > limits.maxStorageBufferRange)
         throw Error("dispatch '" + name + "': binding " + std::to_string(i) + " is " +
                     std::to_string(bytes) + " bytes, over the device's maxStorageBufferRange of " +
@@ -1575,8 +1638,13 @@ class CommandListImpl final : public CommandList {
       writes_[i] = vkStruct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
       writes_[i].dstBinding = static_cast<uint32_t>(i);
       writes_[i].descriptorCount = 1;
-      writes_[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      writes_[i].pBufferInfo = &infos_[i];
+      if (layout.kinds[i] == BindingKind::Storage) {
+        writes_[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        writes_[i].pBufferInfo = &infos_[i];
+      } else {
+        writes_[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+        writes_[i].pTexelBufferView = &views_[i];
+      }
     }
 
     VkCommandBuffer cmd = frame_->cmd;
@@ -1606,6 +1674,45 @@ class CommandListImpl final : public CommandList {
     }
   }
 
+  // views_[i] for a texel binding of `bytes` at `offset` (already checked against the buffer).
+  void bindTexel(const std::string& name, size_t i, Buffer::Impl& buffer, size_t offset,
+                 size_t bytes, BindingKind kind) {
+    VkFormat format = VK_FORMAT_R32_SFLOAT;
+    size_t texel = 4;
+    switch (kind) {
+      case BindingKind::TexelR32f:
+        break;
+      case BindingKind::TexelR32ui:
+        format = VK_FORMAT_R32_UINT;
+        break;
+      case BindingKind::TexelRg32ui:
+        format = VK_FORMAT_R32G32_UINT, texel = 8;
+        break;
+      case BindingKind::TexelRgba32f:
+        format = VK_FORMAT_R32G32B32A32_SFLOAT, texel = 16;
+        break;
+      case BindingKind::TexelRgba32ui:
+        format = VK_FORMAT_R32G32B32A32_UINT, texel = 16;
+        break;
+      case BindingKind::Storage:
+        break;
+    }
+    const std::string what = "dispatch '" + name + "': texel binding " + std::to_string(i);
+    if (offset % ctx_.texelBufferOffsetAlignment() != 0)
+      throw Error(what + " offset " + std::to_string(offset) + " is not a multiple of " +
+                  std::to_string(ctx_.texelBufferOffsetAlignment()));
+    size_t texels = bytes / texel;
+    if (texels > ctx_.maxTexelBufferElements())
+      throw Error(what + " covers " + std::to_string(texels) +
+                  " texels, over the device's maxTexelBufferElements of " +
+                  std::to_string(ctx_.maxTexelBufferElements()) + "; split the work");
+    if (texels == 0) {  // no empty views: one texel of the (internally non-empty) buffer
+      offset = 0;
+      texels = 1;
+    }
+    views_[i] = ctx_.texelView(buffer, offset, texels * texel, format);
+  }
+
   uint32_t writeTimestamp() {
     const uint32_t query = frame_->queriesUsed++;
     VkQueryPool pool = ctx_.queryPoolFor(*frame_, query);
@@ -1618,6 +1725,7 @@ class CommandListImpl final : public CommandList {
   ContextImpl& ctx_;
   Frame* frame_;
   std::vector<VkDescriptorBufferInfo> infos_;
+  std::vector<VkBufferView> views_;
   std::vector<VkWriteDescriptorSet> writes_;
 };
 

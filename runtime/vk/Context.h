@@ -74,11 +74,30 @@ struct BufferRange {
   BufferRange(const Buffer& b, size_t off, size_t sz) : buffer(&b), offset(off), size(sz) {}
 };
 
+// What one binding of a pipeline is (added by the vk owner). A storage buffer is read and
+// written lane by lane on lavapipe (a loop with a branch per lane and component); a read-only
+// uniform texel buffer (GLSL `samplerBuffer`/`usamplerBuffer` read with texelFetch) is gathered
+// for all lanes at once, 4x cheaper per vec4 there (bench/texel_probe), and goes through the
+// texture cache on GPUs. The texel kinds name the view's format.
+enum class BindingKind : uint8_t {
+  Storage,
+  TexelR32f,      // samplerBuffer, .x
+  TexelR32ui,     // usamplerBuffer, .x
+  TexelRg32ui,    // usamplerBuffer, .xy (e.g. a uint64 as two words, low first)
+  TexelRgba32f,   // samplerBuffer
+  TexelRgba32ui,  // usamplerBuffer
+};
+
 struct PipelineDesc {
   std::string name;                // for messages and timing
   std::vector<uint32_t> spirv;     // compute shader, entry point "main"
   uint32_t numBuffers = 0;         // storage buffers at set 0, bindings 0..numBuffers-1
   uint32_t pushConstantBytes = 0;  // <= 128
+  // Added by the vk owner: the kind of each binding 0..numBuffers-1; empty: all Storage.
+  // A texel binding's BufferRange offset must be a multiple of texelBufferOffsetAlignment();
+  // its size is rounded down to whole texels (a range smaller than one texel binds one texel
+  // of the buffer, nothing of which may be read).
+  std::vector<BindingKind> bindingKinds;
 };
 
 class Pipeline {
@@ -186,6 +205,9 @@ class Context {
   virtual size_t storageBufferOffsetAlignment() const = 0;
   // Largest range one binding may cover (128 MiB on lavapipe); split bigger work.
   virtual size_t maxStorageBufferRange() const = 0;
+  // Texel bindings (BindingKind): offset alignment and the most texels one may cover.
+  virtual size_t texelBufferOffsetAlignment() const = 0;
+  virtual size_t maxTexelBufferElements() const = 0;
   // Largest workgroup count per dispatch along axis 0, 1, 2 (65535 on lavapipe).
   virtual uint32_t maxWorkGroupCount(int axis) const = 0;
   virtual bool hasPushDescriptors() const = 0;  // VK_KHR_push_descriptor in use

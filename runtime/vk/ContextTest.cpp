@@ -145,7 +145,9 @@ TEST_F(GpuTest, SubAllocatorReusesFreedRangesAndTracksPeak) {
   // sub-allocated from it (memory already touched is cheaper than fresh memory).
   {
     Buffer big = ctx().createBuffer(200u << 20);
-    EXPECT_GE(ctx().memoryStats().deviceBytes, before.deviceBytes + (200u << 20));
+    // (Not before.deviceBytes + 200 MiB: empty blocks kept from earlier tests in this process
+    // are released for a request none of them fits.)
+    EXPECT_GE(ctx().memoryStats().deviceBytes, before.currentBytes + (200u << 20));
   }
   const size_t kept = ctx().memoryStats().deviceBytes;
   EXPECT_GE(ctx().memoryStats().largestFreeBytes, size_t(200u) << 20) << "the kept block is free";
@@ -433,7 +435,7 @@ TEST(ContextCreate, PipelineCacheFileIsWrittenAndReused) {
   options.pipelineCacheDir = dir.path;
   auto compiled = spirv::compileCompute(kSaxpy, {.useCache = false});
   ASSERT_TRUE(compiled.ok) << compiled.log;
-  PipelineDesc desc{"saxpy", compiled.spirv, 2, 8};
+  PipelineDesc desc{"saxpy", compiled.spirv, 2, 8, {}};
   std::string path;
   {
     auto ctx = Context::create(options);
@@ -518,6 +520,106 @@ namespace tessera::vk {
 namespace {
 
 // The paths a discrete GPU takes (staging copies, descriptor pools), forced on lavapipe.
+// Texel bindings (BindingKind) of ranges written by a storage-buffer pass: RGBA32F at a texel
+// offset, R32F of the same buffer, RG32UI of 64-bit words (low word first), and an empty range.
+// Returns the number of mismatches; run on push descriptors and on descriptor pools.
+int checkTexelBindings(Context& ctx) {
+  const char* write = R"(#version 450
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) writeonly buffer V { vec4 v[]; };
+layout(std430, binding = 1) writeonly buffer K { uint64_t k[]; };
+void main() {
+  uint i = gl_GlobalInvocationID.x;
+  v[i] = vec4(i, -float(i), 0.5 * float(i), 7.0);
+  k[i] = (uint64_t(i * 3u + 1u) << 32) | uint64_t(~i);
+}
+)";
+  const char* read = R"(#version 450
+layout(local_size_x = 64) in;
+layout(binding = 0) uniform samplerBuffer v4;   // from texel 4 on
+layout(binding = 1) uniform samplerBuffer v1;   // the same buffer as floats
+layout(binding = 2) uniform usamplerBuffer k2;  // 64-bit words as (low, high)
+layout(binding = 3) uniform samplerBuffer none; // empty range
+layout(std430, binding = 4) writeonly buffer O { vec4 o[]; };
+void main() {
+  uint i = gl_GlobalInvocationID.x;
+  vec4 a = texelFetch(v4, int(i));  // = v[i + 4]
+  uvec2 k = texelFetch(k2, int(i)).xy;
+  o[3u * i] = a;
+  o[3u * i + 1u] = vec4(texelFetch(v1, int(4u * i + 1u)).x, uintBitsToFloat(k.x),
+                        uintBitsToFloat(k.y), float(textureSize(none)));
+  o[3u * i + 2u] = vec4(float(textureSize(v4)), float(textureSize(k2)), 0.0, 0.0);
+}
+)";
+  const uint32_t n = 256;
+  auto w = spirv::compileCompute(write, {.useCache = false});
+  auto r = spirv::compileCompute(read, {.useCache = false});
+  if (!w.ok || !r.ok) return -1;
+  auto pw = ctx.pipeline({"texel write", w.spirv, 2, 0, {}});
+  auto pr =
+      ctx.pipeline({"texel read",
+                    r.spirv,
+                    5,
+                    0,
+                    {BindingKind::TexelRgba32f, BindingKind::TexelR32f, BindingKind::TexelRg32ui,
+                     BindingKind::TexelRgba32f, BindingKind::Storage}});
+  const size_t align = ctx.texelBufferOffsetAlignment();
+  Buffer v = ctx.createBuffer((n + 4) * 16), k = ctx.createBuffer(n * 8);
+  Buffer o = ctx.createBuffer(n * 3 * 16);
+  auto cmd = ctx.begin();
+  BufferRange wb[] = {v, k};
+  cmd->dispatch(*pw, wb, nullptr, 0, (n + 4 + 63) / 64);
+  cmd->barrier();
+  // Texel 4 on, rounded to the alignment (16 bytes covers it on every device Tessera knows).
+  const size_t offset = (64 + align - 1) / align * align, skip = offset / 16;
+  BufferRange rb[] = {BufferRange(v, offset, n * 16), v, k, BufferRange(v, 0, 0), o};
+  cmd->dispatch(*pr, rb, nullptr, 0, n / 64);
+  ctx.submit(*cmd);
+  std::vector<float> out(n * 12);
+  ctx.download(o, out.data(), out.size() * 4);
+  int bad = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    const float* a = &out[12 * i];
+    const float j = float(i + skip);
+    bad += a[0] != j || a[1] != -j || a[2] != 0.5f * j || a[3] != 7.0f;
+    uint32_t lo, hi;
+    std::memcpy(&lo, &a[5], 4);
+    std::memcpy(&hi, &a[6], 4);
+    bad += a[4] != -float(i) || lo != ~i || hi != i * 3u + 1u;
+    bad += a[7] != 1.0f;  // an empty range binds one texel
+    bad += a[8] != float(n) || a[9] != float(n);
+  }
+  return bad;
+}
+
+TEST_F(GpuTest, TexelBindingsReadWhatStorageBuffersWrote) {
+  EXPECT_EQ(checkTexelBindings(ctx()), 0);
+  EXPECT_GE(ctx().maxTexelBufferElements(), 65536u);  // Vulkan's guaranteed minimum
+  // A misaligned offset is a clear error, not undefined behaviour.
+  auto r = spirv::compileCompute(R"(#version 450
+layout(local_size_x = 1) in;
+layout(binding = 0) uniform samplerBuffer t;
+layout(std430, binding = 1) writeonly buffer O { vec4 o[]; };
+void main() { o[0] = texelFetch(t, 0); }
+)",
+                                 {.useCache = false});
+  ASSERT_TRUE(r.ok) << r.log;
+  auto p = ctx().pipeline(
+      {"texel misaligned", r.spirv, 2, 0, {BindingKind::TexelRgba32f, BindingKind::Storage}});
+  Buffer t = ctx().createBuffer(1024), o = ctx().createBuffer(16);
+  auto cmd = ctx().begin();
+  BufferRange b[] = {BufferRange(t, ctx().texelBufferOffsetAlignment() / 2, 256), o};
+  try {
+    cmd->dispatch(*p, b, nullptr, 0, 1);
+    ADD_FAILURE() << "misaligned texel offset accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("texel binding 0 offset"), std::string::npos) << e.what();
+  }
+  // Kinds that do not match the bindings are refused when the pipeline is made.
+  EXPECT_THROW(ctx().pipeline({"texel kinds", r.spirv, 2, 0, {BindingKind::TexelR32f}}), Error);
+}
+
 TEST(ContextPaths, StagingAndDescriptorPools) {
   TempDir dir;
   ContextOptions options;
@@ -539,7 +641,7 @@ TEST(ContextPaths, StagingAndDescriptorPools) {
   // More dispatches in one list than one descriptor pool holds: y += 1 each time.
   auto compiled = spirv::compileCompute(kSaxpy, {.useCache = false});
   ASSERT_TRUE(compiled.ok);
-  auto p = ctx->pipeline({"saxpy", compiled.spirv, 2, 8});
+  auto p = ctx->pipeline({"saxpy", compiled.spirv, 2, 8, {}});
   const uint32_t n = 1000;
   std::vector<float> ones(n, 1.0f), zeros(n, 0.0f);
   Buffer x = ctx->createBuffer(n * 4), y = ctx->createBuffer(n * 4);
@@ -565,6 +667,8 @@ TEST(ContextPaths, StagingAndDescriptorPools) {
   ctx->submit(*cmd);
   ctx->download(y, out.data(), n * 4);
   EXPECT_EQ(out[0], float(dispatches + 1));
+  // Texel bindings through descriptor sets too.
+  EXPECT_EQ(checkTexelBindings(*ctx), 0);
   EXPECT_EQ(ctx->validationMessages(), 0u);
 }
 
@@ -759,7 +863,7 @@ void main() { while (flag != 12345u) { atomicAdd(count, 1u); } }
 )";
   auto compiled = spirv::compileCompute(endless, {.name = "endless", .useCache = false});
   ASSERT_TRUE(compiled.ok) << compiled.log;
-  auto p = ctx->pipeline({"endless", compiled.spirv, 1, 0});
+  auto p = ctx->pipeline({"endless", compiled.spirv, 1, 0, {}});
   Buffer b = ctx->createBuffer(8);
   auto cmd = ctx->begin();
   cmd->fill(b, 0, 8, 0);

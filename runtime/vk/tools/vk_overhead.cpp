@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     compiled = spirv::compileCompute(kSaxpy, {.name = "saxpy"});
     compiled = spirv::compileCompute(kSaxpy, {.name = "saxpy"});
     std::printf("compileCompute (cached)    %8.2f ms\n", msSince(t) / 2);
-    vk::PipelineDesc desc{"saxpy", compiled.spirv, 2, 8};
+    vk::PipelineDesc desc{"saxpy", compiled.spirv, 2, 8, {}};
     t = Clock::now();
     auto pipeline = ctx->pipeline(desc);
     std::printf("pipeline (first)           %8.2f ms\n", msSince(t));
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
                   unopt.spirv.size());
       t = Clock::now();
       const bool o0 = std::getenv("TESSERA_OVERHEAD_O0") && *std::getenv("TESSERA_OVERHEAD_O0");
-      auto kp = ctx->pipeline({"kernel", o0 ? unopt.spirv : k.spirv, 1, 0});
+      auto kp = ctx->pipeline({"kernel", o0 ? unopt.spirv : k.spirv, 1, 0, {}});
       if (o0) std::printf("(pipeline from the -O0 SPIR-V)\n");
       std::printf("%s: pipeline    %8.2f ms\n", argv[2], msSince(t));
       vk::Buffer out = ctx->createBuffer(size_t(1024) * 256 * 16);
