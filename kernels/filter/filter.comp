@@ -10,12 +10,14 @@
 #include "hide/common.glsl"
 
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer SampleColor { vec4 sampleColor[]; };
-// Sample depth: the high word of the sample's key (raster.comp, sample.comp).
-layout(std430, binding = 1) readonly buffer Keys { uint64_t keys[]; };
+// The inputs are texel buffers (texelFetch): lavapipe gathers those for all lanes at once but
+// reads storage buffers lane by lane, and the sample colours are most of this pass's loads.
+layout(binding = 0) uniform samplerBuffer sampleColor;
+// Sample keys as two words, low first: depth is the high word (raster.comp, sample.comp).
+layout(binding = 1) uniform usamplerBuffer keys;
 layout(std430, binding = 2) writeonly buffer OutColor { vec4 outColor[]; };
 layout(std430, binding = 3) writeonly buffer OutDepth { float outDepth[]; };
-layout(std430, binding = 4) readonly buffer PixelFlags { uint pixelFlags[]; };  // resolve.comp
+layout(binding = 4) uniform usamplerBuffer pixelFlags;  // resolve.comp
 
 layout(push_constant) uniform Push {
   int rx0, ry0;       // sampling region origin (pixels, full image)
@@ -102,7 +104,7 @@ void main() {
   // reading their samples.
   uint candidates = 0u;
   for (int qy = qy0; qy <= qy1; ++qy)
-    for (int qx = qx0; qx <= qx1; ++qx) candidates |= pixelFlags[uint(qy) * pc.rw + uint(qx)];
+    for (int qx = qx0; qx <= qx1; ++qx) candidates |= texelFetch(pixelFlags, int(uint(qy) * pc.rw + uint(qx))).x;
   vec4 sum[BN];
   float wsum[BN];
   for (uint k = 0u; k < BN; ++k) {
@@ -140,7 +142,7 @@ void main() {
               anyY = anyY || inY[i];
             }
             if (!(anyX && anyY)) continue;
-            vec4 c = sampleColor[base + s];
+            vec4 c = texelFetch(sampleColor, int(base + s));
             for (uint k = 0u; k < BN; ++k) {
               vec2 dk = d - vec2(k % BX, k / BX);
               if (inX[k % BX] && inY[k / BX]) {
@@ -161,7 +163,7 @@ void main() {
     if (candidates != 0u) {
       uint own = ((uint(row0) + k / BX - pc.sampleRow0) * pc.rw + uint(col0) + k % BX) * spp;
       for (uint s = 0u; s < spp; ++s)
-        depth = min(depth, hideDepthFromKey(uint(keys[own + s] >> 32)));
+        depth = min(depth, hideDepthFromKey(texelFetch(keys, int(own + s)).y));
     }
     uint o = oy * pc.outW + ox;
     outColor[o] = wsum[k] != 0.0 ? sum[k] / wsum[k] : vec4(0.0);

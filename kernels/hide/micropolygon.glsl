@@ -1,5 +1,5 @@
-// A micropolygon loaded for sampling (kernels/hide/sample*.comp). Needs the Verts0, Verts1,
-// Verts2 and GridInfo buffers of the pool declared by the including kernel.
+// A micropolygon loaded for sampling (kernels/hide/sample*.comp). Needs the pool's accessors
+// (pool.glsl) included by the including kernel.
 //
 // Its five edges are set up once with the canonical orientation of common.glsl, so testing a
 // sample costs a few multiplies per edge and neighbours still get bitwise-opposite values:
@@ -43,12 +43,12 @@ bool hideTie(vec2 a, vec2 b, float orient) {
 
 Micropolygon hideLoadMicropolygon(uint v00) {
   Micropolygon m;
-  uvec4 info = gridInfo[v00 >> 8];
+  uvec4 info = hideGridInfo(v00 >> 8);
   uint nu = info.x;
   m.v00 = v00;
   m.nu = nu;
-  vec4 a00 = verts0[v00], a10 = verts0[v00 + 1u], a01 = verts0[v00 + nu],
-       a11 = verts0[v00 + nu + 1u];
+  vec4 a00 = hideVerts0(v00), a10 = hideVerts0(v00 + 1u), a01 = hideVerts0(v00 + nu),
+       a11 = hideVerts0(v00 + nu + 1u);
   vec2 p00 = a00.xy, p10 = a10.xy, p01 = a01.xy, p11 = a11.xy;
   m.z = vec4(a00.z, a10.z, a01.z, a11.z);
   hideSetupEdge(p00, p10, m.o0, m.d0, m.sg0);
@@ -96,9 +96,9 @@ bool hideCover(Micropolygon m, vec2 p, out vec4 w) {
 
 void hideShade(Micropolygon m, vec4 w, out vec3 c, out vec3 op) {
   uint v00 = m.v00, v10 = v00 + 1u, v01 = v00 + m.nu, v11 = v01 + 1u;
-  vec4 b00 = verts1[v00], b10 = verts1[v10], b01 = verts1[v01], b11 = verts1[v11];
-  c = w.x * vec3(verts0[v00].w, b00.xy) + w.y * vec3(verts0[v10].w, b10.xy) +
-      w.z * vec3(verts0[v01].w, b01.xy) + w.w * vec3(verts0[v11].w, b11.xy);
-  op = w.x * vec3(b00.zw, verts2[v00]) + w.y * vec3(b10.zw, verts2[v10]) +
-       w.z * vec3(b01.zw, verts2[v01]) + w.w * vec3(b11.zw, verts2[v11]);
+  vec4 b00 = hideVerts1(v00), b10 = hideVerts1(v10), b01 = hideVerts1(v01), b11 = hideVerts1(v11);
+  c = w.x * vec3(hideVerts0(v00).w, b00.xy) + w.y * vec3(hideVerts0(v10).w, b10.xy) +
+      w.z * vec3(hideVerts0(v01).w, b01.xy) + w.w * vec3(hideVerts0(v11).w, b11.xy);
+  op = w.x * vec3(b00.zw, hideVerts2(v00)) + w.y * vec3(b10.zw, hideVerts2(v10)) +
+       w.z * vec3(b01.zw, hideVerts2(v01)) + w.w * vec3(b11.zw, hideVerts2(v11));
 }

@@ -20,11 +20,8 @@
 #include "hide/common.glsl"
 
 layout(local_size_x = 256) in;
-layout(std430, binding = 0) readonly buffer Verts0 { vec4 verts0[]; };
-layout(std430, binding = 1) readonly buffer Verts1 { vec4 verts1[]; };
-layout(std430, binding = 2) readonly buffer Verts2 { float verts2[]; };
-layout(std430, binding = 3) readonly buffer GridInfo { uvec4 gridInfo[]; };
-layout(std430, binding = 4) readonly buffer Rects { uvec2 rects[]; };
+#include "hide/pool.glsl"  // bindings 0-3
+layout(binding = 4) uniform usamplerBuffer rects;  // RG32UI (setup.comp)
 layout(std430, binding = 5) buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
 layout(std430, binding = 7) writeonly buffer SampleColor { vec4 sampleColor[]; };
@@ -35,8 +32,8 @@ layout(std430, binding = 9) buffer Contested { uint contested[]; };
 layout(std430, binding = 10) buffer ContestList { uint contestList[]; };
 // band_bin.comp: the slots touching each band (workgroup g runs slot bandSlots[band *
 // numSlots + g]), and their count per band.
-layout(std430, binding = 11) readonly buffer BandSlots { uint bandSlots[]; };
-layout(std430, binding = 12) readonly buffer BandInfo { uvec4 bandInfo[]; };
+layout(binding = 11) uniform usamplerBuffer bandSlots;  // R32UI
+layout(binding = 12) uniform usamplerBuffer bandInfo;   // RGBA32UI
 
 #include "hide/micropolygon.glsl"
 
@@ -63,24 +60,26 @@ ivec2 strataRange(float lo, float hi, int origin, uint q0, uint q1, uint n) {
 void main() {
   uint group = hideGroupIndex(), slot = group;
   if (pc.binned != 0u)
-    slot = group < bandInfo[pc.band].x ? bandSlots[pc.band * pc.numSlots + group] : HIDE_INVALID;
+    slot = group < texelFetch(bandInfo, int(pc.band)).x
+               ? texelFetch(bandSlots, int(pc.band * pc.numSlots + group)).x
+               : HIDE_INVALID;
   uint k = gl_LocalInvocationID.x;
   uint hits = 0u;
   uint v00 = slot * HIDE_POOL_VERTS + k;
-  uvec2 r = slot < pc.numSlots ? rects[v00] : uvec2(HIDE_INVALID);
+  uvec2 r = slot < pc.numSlots ? texelFetch(rects, int(v00)).xy : uvec2(HIDE_INVALID);
   bool live = r.x != HIDE_INVALID && (r.y & HIDE_RECT_TRANSPARENT) == 0u;
   uint x0 = r.x & 0xFFFFu, y0 = max(r.x >> 16, pc.row0);
   uint x1 = r.y & 0x7FFFu, y1 = min(r.y >> 16, pc.row1 - 1u);
   if (live && y0 <= y1) {
     Micropolygon m = hideLoadMicropolygon(v00);
     uint nu = m.nu;
-    vec2 p00 = verts0[v00].xy, p10 = verts0[v00 + 1u].xy;
-    vec2 p01 = verts0[v00 + nu].xy, p11 = verts0[v00 + nu + 1u].xy;
+    vec2 p00 = hideVerts0(v00).xy, p10 = hideVerts0(v00 + 1u).xy;
+    vec2 p01 = hideVerts0(v00 + nu).xy, p11 = hideVerts0(v00 + nu + 1u).xy;
     vec2 lo = min(min(p00, p10), min(p01, p11)), hi = max(max(p00, p10), max(p01, p11));
-    vec4 a00 = verts0[v00], a10 = verts0[v00 + 1u], a01 = verts0[v00 + nu],
-         a11 = verts0[v00 + nu + 1u];
-    vec4 b00 = verts1[v00], b10 = verts1[v00 + 1u], b01 = verts1[v00 + nu],
-         b11 = verts1[v00 + nu + 1u];
+    vec4 a00 = hideVerts0(v00), a10 = hideVerts0(v00 + 1u), a01 = hideVerts0(v00 + nu),
+         a11 = hideVerts0(v00 + nu + 1u);
+    vec4 b00 = hideVerts1(v00), b10 = hideVerts1(v00 + 1u), b01 = hideVerts1(v00 + nu),
+         b11 = hideVerts1(v00 + nu + 1u);
     vec3 c00 = vec3(a00.w, b00.xy), c10 = vec3(a10.w, b10.xy);
     vec3 c01 = vec3(a01.w, b01.xy), c11 = vec3(a11.w, b11.xy);
     bool jitter = pc.jitter != 0u;

@@ -12,13 +12,11 @@
 #include "hide/common.glsl"
 
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Verts0 { vec4 verts0[]; };
-layout(std430, binding = 1) readonly buffer Verts1 { vec4 verts1[]; };
-layout(std430, binding = 2) readonly buffer GridInfo { uvec4 gridInfo[]; };
-layout(std430, binding = 3) readonly buffer ContestList { uint contestList[]; };
-layout(std430, binding = 4) readonly buffer Keys { uint64_t keys[]; };
-layout(std430, binding = 5) writeonly buffer SampleColor { vec4 sampleColor[]; };
-layout(std430, binding = 6) readonly buffer Contested { uint contested[]; };
+#include "hide/pool.glsl"  // bindings 0-3
+layout(std430, binding = 4) readonly buffer ContestList { uint contestList[]; };
+layout(std430, binding = 5) readonly buffer Keys { uint64_t keys[]; };
+layout(std430, binding = 6) writeonly buffer SampleColor { vec4 sampleColor[]; };
+layout(std430, binding = 7) readonly buffer Contested { uint contested[]; };
 
 layout(push_constant) uniform Push {
   int rx0, ry0;
@@ -38,17 +36,17 @@ void resolveSample(uint item) {
     // The winner's triangle (a, b, c) is known: barycentric weights of its corners.
     uint id = uint(key) >> 1;
     bool triangleB = (uint(key) & 1u) != 0u;
-    uint nu = gridInfo[id >> 8].x;
+    uint nu = hideGridInfo(id >> 8).x;
     uint va = id, vb = triangleB ? id + nu + 1u : id + 1u, vc = triangleB ? id + nu : id + nu + 1u;
-    vec4 a0 = verts0[va], b0 = verts0[vb], c0 = verts0[vc];
+    vec4 a0 = hideVerts0(va), b0 = hideVerts0(vb), c0 = hideVerts0(vc);
     ivec2 px = ivec2(pc.rx0 + int(pixInBand % pc.rw), pc.ry0 + int(pc.row0 + pixInBand / pc.rw));
     vec2 p = hideSamplePositionFromHash(px.x, px.y, hidePixelHash(px.x, px.y, pc.seed), s,
                                         s % XS, s / XS, XS, YS, pc.jitter != 0u);
     float la = hideEdgeRaw(b0.xy, c0.xy, p), lb = hideEdgeRaw(c0.xy, a0.xy, p);
     float lc = hideEdgeRaw(a0.xy, b0.xy, p);
     vec3 l = vec3(la, lb, lc) / (la + lb + lc);
-    vec3 ca = vec3(a0.w, verts1[va].xy), cb = vec3(b0.w, verts1[vb].xy);
-    vec3 cc = vec3(c0.w, verts1[vc].xy);
+    vec3 ca = vec3(a0.w, hideVerts1(va).xy), cb = vec3(b0.w, hideVerts1(vb).xy);
+    vec3 cc = vec3(c0.w, hideVerts1(vc).xy);
     colour = vec4(l.x * ca + l.y * cb + l.z * cc, 1.0);
   }
   sampleColor[gid] = colour;

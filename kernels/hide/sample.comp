@@ -19,10 +19,7 @@
 #include "hide/common.glsl"
 
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Verts0 { vec4 verts0[]; };
-layout(std430, binding = 1) readonly buffer Verts1 { vec4 verts1[]; };
-layout(std430, binding = 2) readonly buffer Verts2 { float verts2[]; };
-layout(std430, binding = 3) readonly buffer GridInfo { uvec4 gridInfo[]; };
+#include "hide/pool.glsl"  // bindings 0-3
 layout(std430, binding = 4) readonly buffer Offsets { uint offsets[]; };
 layout(std430, binding = 5) readonly buffer Entries { uint entries[]; };
 layout(std430, binding = 6) buffer SampleColor { vec4 sampleColor[]; };

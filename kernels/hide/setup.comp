@@ -9,10 +9,7 @@
 #include "hide/common.glsl"
 
 layout(local_size_x = 256) in;
-layout(std430, binding = 0) readonly buffer Verts0 { vec4 verts0[]; };
-layout(std430, binding = 1) readonly buffer Verts1 { vec4 verts1[]; };
-layout(std430, binding = 2) readonly buffer Verts2 { float verts2[]; };
-layout(std430, binding = 3) readonly buffer GridInfo { uvec4 gridInfo[]; };
+#include "hide/pool.glsl"  // bindings 0-3
 layout(std430, binding = 4) writeonly buffer Rects { uvec2 rects[]; };
 layout(std430, binding = 5) buffer Counts { uint counts[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
@@ -28,7 +25,7 @@ layout(push_constant) uniform Push {
 shared uint sharedVisible, sharedTransparent, sharedRow0, sharedRow1;
 
 bool opaque(uint v) {
-  return all(greaterThanEqual(vec3(verts1[v].zw, verts2[v]), vec3(HIDE_OPAQUE)));
+  return all(greaterThanEqual(vec3(hideVerts1(v).zw, hideVerts2(v)), vec3(HIDE_OPAQUE)));
 }
 
 // Invocation k of workgroup `slot` handles the micropolygon whose corner (i, j) is vertex k
@@ -44,15 +41,15 @@ void main() {
     sharedRow1 = 0u;
   }
   barrier();
-  uvec4 info = slot < pc.numSlots ? gridInfo[slot] : uvec4(0u);
+  uvec4 info = slot < pc.numSlots ? hideGridInfo(slot) : uvec4(0u);
   uint nu = max(info.x, 1u);
   uint i = k % nu, j = k / nu;
   bool live = info.w != 0u && i + 1u < info.x && j + 1u < info.y;
   uint v00 = slot * HIDE_POOL_VERTS + k;
   uvec2 rect = uvec2(HIDE_INVALID);
   if (live) {
-    vec3 p00 = verts0[v00].xyz, p10 = verts0[v00 + 1u].xyz;
-    vec3 p01 = verts0[v00 + nu].xyz, p11 = verts0[v00 + nu + 1u].xyz;
+    vec3 p00 = hideVerts0(v00).xyz, p10 = hideVerts0(v00 + 1u).xyz;
+    vec3 p01 = hideVerts0(v00 + nu).xyz, p11 = hideVerts0(v00 + nu + 1u).xyz;
     float zmin = min(min(p00.z, p10.z), min(p01.z, p11.z));
     bool keep = zmin >= pc.nearClip && zmin <= pc.farClip;
     keep = keep && (hideKeepTriangle(hideArea(p00.xy, p10.xy, p11.xy), info.z) ||

@@ -105,7 +105,7 @@ class HiderImpl final : public Hider {
     int layers = std::clamp(opt_.maxLayers, 1, 32);
     std::string layersDef = "#define MAX_LAYERS " + std::to_string(layers) + "\n";
     project_ = kernel(ctx_, "hide/project.comp", "", 6, sizeof(ProjectPush));
-    setup_ = kernel(ctx_, "hide/setup.comp", "", 8, sizeof(SetupPush));
+    setup_ = kernel(ctx_, "hide/setup.comp", "", 8, sizeof(SetupPush), poolKinds(8));
     bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
     bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
     const int spp = opt_.xsamples * opt_.ysamples;
@@ -127,16 +127,22 @@ class HiderImpl final : public Hider {
                                                  "shaderBufferInt64Atomics)"
                                                : "subgroup arithmetic in compute shaders") +
                       ", which the hider needs");
-    raster_ = kernel(ctx_, "hide/raster.comp", strata, 13, sizeof(RasterPush));
-    resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 7, sizeof(ResolvePush));
+    std::vector<vk::BindingKind> rasterKinds = poolKinds(13);
+    rasterKinds[4] = vk::BindingKind::TexelRg32ui;     // rects
+    rasterKinds[11] = vk::BindingKind::TexelR32ui;     // band slots
+    rasterKinds[12] = vk::BindingKind::TexelRgba32ui;  // band info
+    raster_ = kernel(ctx_, "hide/raster.comp", strata, 13, sizeof(RasterPush), rasterKinds);
+    resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 8, sizeof(ResolvePush), poolKinds(8));
     resolveArgs_ = kernel(ctx_, "hide/resolve_args.comp", "", 1, sizeof(ScanPush));
-    filter_ = kernel(ctx_, "filter/filter.comp",
-                     "#define FILTER " + std::to_string(filterId_) + "\n#define XS " +
-                         std::to_string(opt_.xsamples) + "u\n#define YS " +
-                         std::to_string(opt_.ysamples) + "u\n#define BLOCK_X " +
-                         std::to_string(kFilterBlockX) + "u\n#define BLOCK_Y " +
-                         std::to_string(kFilterBlockY) + "u\n",
-                     5, sizeof(FilterPush));
+    filter_ = kernel(
+        ctx_, "filter/filter.comp",
+        "#define FILTER " + std::to_string(filterId_) + "\n#define XS " +
+            std::to_string(opt_.xsamples) + "u\n#define YS " + std::to_string(opt_.ysamples) +
+            "u\n#define BLOCK_X " + std::to_string(kFilterBlockX) + "u\n#define BLOCK_Y " +
+            std::to_string(kFilterBlockY) + "u\n",
+        5, sizeof(FilterPush),
+        {vk::BindingKind::TexelRgba32f, vk::BindingKind::TexelRg32ui, vk::BindingKind::Storage,
+         vk::BindingKind::Storage, vk::BindingKind::TexelR32ui});
     maxBinding_ = ctx_.maxStorageBufferRange();
     maxSlots_ = uint32_t(std::min<size_t>(maxBinding_ / (kPoolVerts * kVertexBytes[0]),
                                           maxBinding_ / (kPoolVerts * 8)));
@@ -408,8 +414,8 @@ class HiderImpl final : public Hider {
       cmd->barrier();
       ResolvePush rvp{regionX0_, regionY0_, rw, row0, row1 - row0, opt_.seed, opt_.jitter ? 1u : 0u,
                       0};
-      vk::BufferRange rvb[] = {verts_[0],  verts_[1],   gridInfo_, contestList,
-                               sampleKeys, sampleColor, contested};
+      vk::BufferRange rvb[] = {verts_[0],   verts_[1],  verts_[2],   gridInfo_,
+                               contestList, sampleKeys, sampleColor, contested};
       cmd->dispatchIndirect(*resolve_, rvb, &rvp, sizeof(rvp), contestList, 4);
       cmd->endPass();
       cmd->barrier();
@@ -549,12 +555,22 @@ class HiderImpl final : public Hider {
   // The kernels of transparent micropolygons (prefix sum, row offsets, scatter, the layered
   // compositor) are built the first time a frame has some, not for every opaque frame.
   const vk::Pipeline& lazy(std::shared_ptr<vk::Pipeline>& slot, const char* path, uint32_t buffers,
-                           uint32_t pushBytes, const std::string& defines = "") {
-    if (!slot) slot = kernel(ctx_, path, defines, buffers, pushBytes);
+                           uint32_t pushBytes, const std::string& defines = "",
+                           std::vector<vk::BindingKind> kinds = {}) {
+    if (!slot) slot = kernel(ctx_, path, defines, buffers, pushBytes, std::move(kinds));
     return *slot;
   }
   const vk::Pipeline& sampleKernel() {
-    return lazy(sample_, "hide/sample.comp", 10, sizeof(SamplePush), sampleDefines_);
+    return lazy(sample_, "hide/sample.comp", 10, sizeof(SamplePush), sampleDefines_, poolKinds(10));
+  }
+  // Bindings 0-3 of the sampling kernels: the pool read as texel buffers (hide/pool.glsl),
+  // the rest storage buffers.
+  static std::vector<vk::BindingKind> poolKinds(uint32_t bindings) {
+    std::vector<vk::BindingKind> k(bindings, vk::BindingKind::Storage);
+    k[0] = k[1] = vk::BindingKind::TexelRgba32f;
+    k[2] = vk::BindingKind::TexelR32f;
+    k[3] = vk::BindingKind::TexelRgba32ui;
+    return k;
   }
   std::string sampleDefines_;
   std::shared_ptr<vk::Pipeline> project_, setup_, scan_, scanAdd_, rowOffsets_, scatter_, sample_,

@@ -91,7 +91,7 @@ std::string kernelSource(const std::string& path, const std::string& defines) {
 
 std::shared_ptr<vk::Pipeline> kernel(vk::Context& ctx, const std::string& path,
                                      const std::string& defines, uint32_t numBuffers,
-                                     uint32_t pushBytes) {
+                                     uint32_t pushBytes, std::vector<vk::BindingKind> kinds) {
   std::string source = kernelSource(path, defines);
   spirv::GlslOptions options;
   options.name = path;
@@ -102,6 +102,7 @@ std::shared_ptr<vk::Pipeline> kernel(vk::Context& ctx, const std::string& path,
   desc.spirv = std::move(result.spirv);
   desc.numBuffers = numBuffers;
   desc.pushConstantBytes = pushBytes;
+  desc.bindingKinds = std::move(kinds);
   return ctx.pipeline(desc);
 }
 
