@@ -192,8 +192,6 @@ class HiderImpl final : public Hider {
     image.originX = cropX0_;
     image.originY = cropY0_;
     size_t pixels = size_t(image.width) * image.height;
-    image.rgba.assign(pixels * 4, 0.0f);
-    image.z.assign(pixels, std::numeric_limits<float>::infinity());
     stats_.bands = 0;
     if (pixels == 0) return finish(image);
     if (slots_ == 0) reserve(*ctx_.begin(), 1);  // keeps the passes uniform for empty frames
@@ -318,8 +316,10 @@ class HiderImpl final : public Hider {
     vk::Buffer contested = ctx_.createBuffer(maxBandPixels * maskWords * 4, "hider.contested");
     vk::Buffer contestList =
         ctx_.createBuffer((maxBandPixels * maskWords + 4) * 4, "hider.contestList");
-    vk::Buffer outColor = ctx_.createBuffer(pixels * 16, "hider.outColor");
-    vk::Buffer outDepth = ctx_.createBuffer(pixels * 4, "hider.outDepth");
+    // The filter writes every output pixel, into the image's own arrays where the device can
+    // import them (no download, and no second frame-sized array to touch).
+    vk::Buffer outColor = outputBuffer(image.rgba, pixels * 4, "hider.outColor");
+    vk::Buffer outDepth = outputBuffer(image.z, pixels, "hider.outDepth");
 
     auto cmd = ctx_.begin();
     auto scatter = [&](uint32_t row0, uint32_t row1, uint32_t entryBase) {
@@ -471,8 +471,8 @@ class HiderImpl final : public Hider {
       }
     }
     ctx_.submit(*cmd);
-    ctx_.download(outColor, image.rgba.data(), pixels * 16);
-    ctx_.download(outDepth, image.z.data(), pixels * 4);
+    if (!imported(outColor, image.rgba)) ctx_.download(outColor, image.rgba.data(), pixels * 16);
+    if (!imported(outDepth, image.z)) ctx_.download(outDepth, image.z.data(), pixels * 4);
     ctx_.download(statsBuf, counters, kStatsBytes);
     stats_.sampleHits += counters[2];
     return finish(image);
@@ -481,6 +481,25 @@ class HiderImpl final : public Hider {
   HiderStats stats() const override { return stats_; }
 
  private:
+  // A device buffer for `n` floats of output that `host` (resized to n here) receives: `host`
+  // itself where the device imports host memory (large arrays: huge-page aligned), else a
+  // buffer to download from.
+  vk::Buffer outputBuffer(vk::HostArray<float>& host, size_t n, const char* name) {
+    const size_t align = ctx_.hostImportAlignment();
+    vk::Buffer b;
+    if (align != 0 && n * 4 >= (size_t(1) << 20)) {
+      const size_t bytes = (n * 4 + align - 1) / align * align;
+      host.reserve(bytes / 4);  // the imported range lies inside the array
+      host.resize(n);
+      b = ctx_.importHostMemory(host.data(), bytes, name);
+    }
+    host.resize(n);
+    return b ? std::move(b) : ctx_.createBuffer(n * 4, name);
+  }
+  bool imported(const vk::Buffer& b, const vk::HostArray<float>& host) {
+    return ctx_.map(b) == static_cast<const void*>(host.data());
+  }
+
   Image finish(Image& image) {
     // The pool is spent: the next frame starts empty (buffers are kept for reuse).
     slots_ = 0;

@@ -111,8 +111,8 @@ struct ShadedBatch {
 struct Image {
   int width = 0, height = 0;
   int originX = 0, originY = 0;  // crop origin in the full image
-  vk::HostVector<float> rgba;
-  vk::HostVector<float> z;
+  vk::HostArray<float> rgba;     // resolve() has the GPU write these in place where it can
+  vk::HostArray<float> z;
 };
 
 struct HiderStats {

@@ -161,6 +161,8 @@ struct Buffer::Impl {
   VkBuffer buffer = VK_NULL_HANDLE;
   Allocation allocation;
   size_t bytes = 0;
+  // Imported host memory (importHostMemory): the buffer's own block, not the allocator's.
+  std::unique_ptr<MemoryBlock> imported;
   // Texel views bound so far (BindingKind), made on first use and kept for the buffer's life:
   // a few per buffer (one per distinct range and format).
   struct View {
@@ -254,6 +256,10 @@ class ContextImpl final : public Context {
     return static_cast<size_t>(properties_.limits.minStorageBufferOffsetAlignment);
   }
   size_t maxStorageBufferRange() const override { return properties_.limits.maxStorageBufferRange; }
+  Buffer importHostMemory(void* host, size_t bytes, const char* debugName) override;
+  size_t hostImportAlignment() const override {
+    return hostImportPointerProperties_ ? hostImportAlignment_ : 0;
+  }
   size_t texelBufferOffsetAlignment() const override {
     return std::max<size_t>(properties_.limits.minTexelBufferOffsetAlignment, 4);
   }
@@ -337,6 +343,8 @@ class ContextImpl final : public Context {
   uint64_t timestampMask_ = 0;
   double timestampPeriodNs_ = 1.0;
   bool creationFeedback_ = false;
+  size_t hostImportAlignment_ = 0;  // VK_EXT_external_memory_host enabled when non-zero
+  PFN_vkGetMemoryHostPointerPropertiesEXT hostImportPointerProperties_ = nullptr;
   std::atomic<bool> deviceLost_{false};
   std::atomic<size_t> validationCount_{0};
 
@@ -353,6 +361,7 @@ class ContextImpl final : public Context {
       if (!hung_) {
         impl->destroyViews(device_);
         vkDestroyBuffer(device_, impl->buffer, nullptr);
+        if (impl->imported) vkFreeMemory(device_, impl->imported->memory, nullptr);
       }
       impl->context = nullptr;
     }
@@ -663,6 +672,16 @@ void ContextImpl::createDevice() {
   const bool vk12 = apiVersion_ >= VK_API_VERSION_1_2;
   const bool scalarExt = !vk12 && has(VK_EXT_SCALAR_BLOCK_LAYOUT_EXTENSION_NAME);
   if (scalarExt) extensions.push_back(VK_EXT_SCALAR_BLOCK_LAYOUT_EXTENSION_NAME);
+  if (has(VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME)) {
+    extensions.push_back(VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME);
+    auto hostProps = vkStruct<VkPhysicalDeviceExternalMemoryHostPropertiesEXT>(
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_EXTERNAL_MEMORY_HOST_PROPERTIES_EXT);
+    auto props2 =
+        vkStruct<VkPhysicalDeviceProperties2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2);
+    props2.pNext = &hostProps;
+    vkGetPhysicalDeviceProperties2(physical_, &props2);
+    hostImportAlignment_ = size_t(hostProps.minImportedHostPointerAlignment);
+  }
 
   // Features: enable the useful ones the device has (shaders may use them; the validation
   // layer checks that every capability a shader declares is enabled).
@@ -755,6 +774,9 @@ void ContextImpl::createDevice() {
   if (pushDescriptors)
     pushDescriptor_ = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
         vkGetDeviceProcAddr(device_, "vkCmdPushDescriptorSetKHR"));
+  if (hostImportAlignment_)
+    hostImportPointerProperties_ = reinterpret_cast<PFN_vkGetMemoryHostPointerPropertiesEXT>(
+        vkGetDeviceProcAddr(device_, "vkGetMemoryHostPointerPropertiesEXT"));
 
   auto subgroup = vkStruct<VkPhysicalDeviceSubgroupProperties>(
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES);
@@ -1069,6 +1091,78 @@ Buffer ContextImpl::createBuffer(size_t bytes, const char* debugName) {
   return b;
 }
 
+Buffer ContextImpl::importHostMemory(void* host, size_t bytes, const char* debugName) {
+  checkAlive();
+  const size_t align = hostImportAlignment();
+  if (align == 0 || bytes == 0 || reinterpret_cast<uintptr_t>(host) % align != 0 ||
+      bytes % align != 0)
+    return {};
+  auto properties = vkStruct<VkMemoryHostPointerPropertiesEXT>(
+      VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT);
+  if (hostImportPointerProperties_(device_, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT,
+                                   host, &properties) != VK_SUCCESS)
+    return {};
+  auto external = vkStruct<VkExternalMemoryBufferCreateInfo>(
+      VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_BUFFER_CREATE_INFO);
+  external.handleTypes = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+  auto info = vkStruct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
+  info.pNext = &external;
+  info.size = bytes;
+  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+               VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+  info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  auto impl = std::make_unique<Buffer::Impl>();
+  impl->context = this;
+  impl->bytes = bytes;
+  if (vkCreateBuffer(device_, &info, nullptr, &impl->buffer) != VK_SUCCESS) return {};
+  VkMemoryRequirements req;
+  vkGetBufferMemoryRequirements(device_, impl->buffer, &req);
+  const uint32_t types = req.memoryTypeBits & properties.memoryTypeBits;
+  uint32_t type = 0;
+  while (type < 32 && !(types & (1u << type))) ++type;
+  auto import = vkStruct<VkImportMemoryHostPointerInfoEXT>(
+      VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT);
+  import.handleType = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+  import.pHostPointer = host;
+  auto alloc = vkStruct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
+  alloc.pNext = &import;
+  alloc.allocationSize = bytes;
+  alloc.memoryTypeIndex = type;
+  auto block = std::make_unique<MemoryBlock>();
+  block->size = bytes;
+  block->memoryType = type;
+  block->mapped = static_cast<char*>(host);
+  if (type == 32 || req.size > bytes ||
+      vkAllocateMemory(device_, &alloc, nullptr, &block->memory) != VK_SUCCESS) {
+    vkDestroyBuffer(device_, impl->buffer, nullptr);
+    return {};  // the caller downloads instead
+  }
+  if (vkBindBufferMemory(device_, impl->buffer, block->memory, 0) != VK_SUCCESS) {
+    vkDestroyBuffer(device_, impl->buffer, nullptr);
+    vkFreeMemory(device_, block->memory, nullptr);
+    return {};
+  }
+  impl->allocation = {block.get(), 0, bytes};
+  impl->imported = std::move(block);
+  if (setObjectName_ && debugName) {
+    auto name =
+        vkStruct<VkDebugUtilsObjectNameInfoEXT>(VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT);
+    name.objectType = VK_OBJECT_TYPE_BUFFER;
+    name.objectHandle = reinterpret_cast<uint64_t>(impl->buffer);
+    name.pObjectName = debugName;
+    setObjectName_(device_, &name);
+  }
+  {
+    std::lock_guard lock(memoryMutex_);
+    ++liveBuffers_;
+    liveImpls_.insert(impl.get());
+  }
+  Buffer b;
+  b.impl_ = impl.release();
+  b.size_ = bytes;
+  return b;
+}
+
 void ContextImpl::releaseBuffer(Buffer::Impl* impl) noexcept {
   {
     std::lock_guard lock(memoryMutex_);
@@ -1077,6 +1171,12 @@ void ContextImpl::releaseBuffer(Buffer::Impl* impl) noexcept {
   if (hung_) return;  // the GPU may still write it
   impl->destroyViews(device_);
   vkDestroyBuffer(device_, impl->buffer, nullptr);
+  if (impl->imported) {
+    vkFreeMemory(device_, impl->imported->memory, nullptr);
+    std::lock_guard lock(memoryMutex_);
+    --liveBuffers_;
+    return;
+  }
   freeAllocation(impl->allocation);
   std::lock_guard lock(memoryMutex_);
   currentBytes_ -= impl->allocation.size;

@@ -77,7 +77,7 @@ struct BufferRange {
 // What one binding of a pipeline is (added by the vk owner). A storage buffer is read and
 // written lane by lane on lavapipe (a loop with a branch per lane and component); a read-only
 // uniform texel buffer (GLSL `samplerBuffer`/`usamplerBuffer` read with texelFetch) is gathered
-// for all lanes at once, 4x cheaper per vec4 there (bench/texel_probe), and goes through the
+// for all lanes at once, about 4x cheaper per vec4 there (measured), and goes through the
 // texture cache on GPUs. The texel kinds name the view's format.
 enum class BindingKind : uint8_t {
   Storage,
@@ -230,6 +230,14 @@ class Context {
   // integrated GPUs), else nullptr (then use upload/download). Valid for the buffer's life;
   // writes are seen by later submissions, GPU results after submit()/wait() returns.
   virtual void* map(const Buffer& buffer) = 0;
+
+  // A buffer over host memory the caller owns (VK_EXT_external_memory_host): the GPU reads and
+  // writes `host` itself, so results need no download and no second frame-sized host array.
+  // `host` and `bytes` must be multiples of hostImportAlignment(); the memory must stay mapped
+  // until the buffer is destroyed. Returns an empty Buffer where the device cannot import
+  // (hostImportAlignment() == 0, or the driver refuses this range): then use download().
+  virtual Buffer importHostMemory(void* host, size_t bytes, const char* debugName = nullptr) = 0;
+  virtual size_t hostImportAlignment() const = 0;
 };
 
 }  // namespace tessera::vk

@@ -968,6 +968,36 @@ TEST(ContextLifetime, BuffersOutlivingTheContextDoNotCrash) {
   EXPECT_FALSE(bool(survivor));
 }
 
+// Host memory imported as a buffer (VK_EXT_external_memory_host): a kernel's writes land in the
+// caller's array with no download; ranges the device cannot import give an empty Buffer.
+TEST_F(GpuTest, ImportedHostMemoryReceivesKernelWritesInPlace) {
+  const size_t align = ctx().hostImportAlignment();
+  if (align == 0) GTEST_SKIP() << "device cannot import host memory";
+  const uint32_t n = 1u << 20;  // 4 MiB: mapped, huge-page aligned
+  HostArray<float> host;
+  host.reserve(n);
+  host.resize(n);
+  std::vector<float> x(n);
+  for (uint32_t i = 0; i < n; ++i) x[i] = float(i % 4096);
+  Buffer bx = upload(x, "x");
+  {
+    Buffer y = ctx().importHostMemory(host.data(), size_t(n) * 4, "imported");
+    ASSERT_TRUE(bool(y));
+    EXPECT_EQ(ctx().map(y), static_cast<void*>(host.data()));
+    for (uint32_t i = 0; i < n; i += 1000) host[i] = 1.0f;  // the kernel reads these too
+    struct {
+      float a;
+      uint32_t n;
+    } push{2.0f, n};
+    runCompute(kSaxpy, {bx, y}, push, {n / 64}, "saxpy imported");
+  }  // destroyed before the array
+  for (uint32_t i = 0; i < n; ++i)
+    ASSERT_EQ(host[i], 2.0f * float(i % 4096) + (i % 1000 == 0 ? 1.0f : 0.0f)) << i;
+  // Misaligned pointer or size: no buffer, the caller downloads instead.
+  EXPECT_FALSE(bool(ctx().importHostMemory(host.data() + 1, align, "misaligned")));
+  EXPECT_FALSE(bool(ctx().importHostMemory(host.data(), align + 4, "odd size")));
+}
+
 }  // namespace
 }  // namespace tessera::vk
 
@@ -986,6 +1016,30 @@ TEST(HostVector, LargeArraysAreHugePageAlignedAndHoldTheirValues) {
   EXPECT_EQ(small[99], 7);
   small.assign(5u << 20, 3);  // from the heap to a mapping
   EXPECT_EQ(small[(5u << 20) - 1], 3);
+}
+
+// HostArray: growing a fresh array writes nothing (its pages stay untouched until the GPU or
+// the caller writes them: mincore sees none resident) and it still reads as zero.
+TEST(HostVector, FreshHostArraysAreNotTouchedByResize) {
+  tessera::vk::HostArray<float> a;
+  a.resize(4u << 20);  // 16 MiB
+  const long page = sysconf(_SC_PAGESIZE);
+  const size_t pages = (a.size() * 4 + size_t(page) - 1) / size_t(page);
+  std::vector<unsigned char> resident(pages);
+  ASSERT_EQ(mincore(a.data(), a.size() * 4, resident.data()), 0);
+  size_t touched = 0;
+  for (unsigned char r : resident) touched += r & 1u;
+  EXPECT_EQ(touched, 0u);
+  for (size_t i = 0; i < a.size(); i += 100003) ASSERT_EQ(a[i], 0.0f);
+  tessera::vk::HostArray<float> small;
+  small.resize(100);  // heap: zeroed when allocated
+  for (float f : small) ASSERT_EQ(f, 0.0f);
+  tessera::vk::HostVector<float> v;
+  v.resize(4u << 20);  // HostVector value-initialises as std::vector does
+  ASSERT_EQ(mincore(v.data(), v.size() * 4, resident.data()), 0);
+  touched = 0;
+  for (unsigned char r : resident) touched += r & 1u;
+  EXPECT_GT(touched, 0u);
 }
 
 // Start-up trimming of the Vulkan loader's work (Context::trimDriverLoading): the device-select

@@ -11,7 +11,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <new>
+#include <utility>
 #include <vector>
 
 namespace tessera::vk {
@@ -30,20 +32,44 @@ inline void adviseHugePages(void* p, size_t bytes) {
 #endif
 }
 
-template <class T>
+// ValueInit false: growing a vector leaves the new elements default-initialised (for floats:
+// not written), see HostArray.
+template <class T, bool ValueInit = true>
 struct LargePageAllocator {
   using value_type = T;
+  template <class U>
+  struct rebind {
+    using other = LargePageAllocator<U, ValueInit>;
+  };
   static constexpr size_t kLargeBytes = size_t(1) << 20;  // mapped (and advised) from here up
   static constexpr size_t kHugePage = size_t(2) << 20;
 
   LargePageAllocator() = default;
   template <class U>
-  LargePageAllocator(const LargePageAllocator<U>&) noexcept {}
+  LargePageAllocator(const LargePageAllocator<U, ValueInit>&) noexcept {}
+
+  // resize(n) without a value: value-initialised (zero) elements, or, for HostArray, no write
+  // at all: fresh allocations read as zero anyway (mapped pages; the heap path zeroes).
+  template <class U>
+  void construct(U* p) {
+    if constexpr (ValueInit)
+      ::new (static_cast<void*>(p)) U();
+    else
+      ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
 
   T* allocate(size_t n) {
     if (n > size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
     const size_t bytes = n * sizeof(T);
-    if (bytes < kLargeBytes) return static_cast<T*>(::operator new(bytes));
+    if (bytes < kLargeBytes) {
+      void* p = ::operator new(bytes);
+      if constexpr (!ValueInit) std::memset(p, 0, bytes);
+      return static_cast<T*>(p);
+    }
     // Mapped one huge page larger and trimmed to a huge-page boundary: only whole, aligned
     // 2 MiB ranges can be huge pages.
     const size_t size = roundUp(bytes);
@@ -66,7 +92,7 @@ struct LargePageAllocator {
       ::munmap(p, roundUp(bytes));
   }
   template <class U>
-  bool operator==(const LargePageAllocator<U>&) const noexcept {
+  bool operator==(const LargePageAllocator<U, ValueInit>&) const noexcept {
     return true;
   }
 
@@ -76,5 +102,12 @@ struct LargePageAllocator {
 
 template <class T>
 using HostVector = std::vector<T, LargePageAllocator<T>>;
+
+// A HostVector for arrays the GPU fills (Context::importHostMemory): resize(n) on a fresh
+// array touches no page, so the first touch is the GPU's write instead of a host zero-fill
+// followed by a copy. Elements that reuse memory of earlier, larger contents (resize after a
+// shrink) keep those old values: resize only fresh arrays, or write every element.
+template <class T>
+using HostArray = std::vector<T, LargePageAllocator<T, false>>;
 
 }  // namespace tessera::vk
