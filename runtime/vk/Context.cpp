@@ -314,6 +314,7 @@ class ContextImpl final : public Context {
   void loadPipelineCache(const std::string& dir);
   uint32_t memoryTypeFor(uint32_t typeBits, bool forStaging) const;
   Allocation allocate(const VkMemoryRequirements& req, uint32_t memoryType);
+  Buffer adopt(std::unique_ptr<Buffer::Impl> impl, size_t bytes, const char* debugName);
   void freeAllocation(const Allocation& a);
   const PipelineLayout& layoutFor(const std::vector<BindingKind>& kinds, uint32_t pushBytes);
   void submitAndWait(Frame& frame, const char* what);
@@ -1070,6 +1071,12 @@ Buffer ContextImpl::createBuffer(size_t bytes, const char* debugName) {
     vkDestroyBuffer(device_, impl->buffer, nullptr);
     throw;
   }
+  return adopt(std::move(impl), bytes, debugName);
+}
+
+// Names a new buffer for the validation layer, counts it live and hands it out. Imported host
+// memory is the caller's: it counts as a buffer but not in the device-memory bytes.
+Buffer ContextImpl::adopt(std::unique_ptr<Buffer::Impl> impl, size_t bytes, const char* debugName) {
   if (setObjectName_ && debugName) {
     auto name =
         vkStruct<VkDebugUtilsObjectNameInfoEXT>(VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT);
@@ -1080,8 +1087,10 @@ Buffer ContextImpl::createBuffer(size_t bytes, const char* debugName) {
   }
   {
     std::lock_guard lock(memoryMutex_);
-    currentBytes_ += impl->allocation.size;
-    peakBytes_ = std::max(peakBytes_, currentBytes_);
+    if (!impl->imported) {
+      currentBytes_ += impl->allocation.size;
+      peakBytes_ = std::max(peakBytes_, currentBytes_);
+    }
     ++liveBuffers_;
     liveImpls_.insert(impl.get());
   }
@@ -1144,23 +1153,7 @@ Buffer ContextImpl::importHostMemory(void* host, size_t bytes, const char* debug
   }
   impl->allocation = {block.get(), 0, bytes};
   impl->imported = std::move(block);
-  if (setObjectName_ && debugName) {
-    auto name =
-        vkStruct<VkDebugUtilsObjectNameInfoEXT>(VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT);
-    name.objectType = VK_OBJECT_TYPE_BUFFER;
-    name.objectHandle = reinterpret_cast<uint64_t>(impl->buffer);
-    name.pObjectName = debugName;
-    setObjectName_(device_, &name);
-  }
-  {
-    std::lock_guard lock(memoryMutex_);
-    ++liveBuffers_;
-    liveImpls_.insert(impl.get());
-  }
-  Buffer b;
-  b.impl_ = impl.release();
-  b.size_ = bytes;
-  return b;
+  return adopt(std::move(impl), bytes, debugName);
 }
 
 void ContextImpl::releaseBuffer(Buffer::Impl* impl) noexcept {
