@@ -8,9 +8,9 @@
 // (common.glsl).
 // The first micropolygon to hit a sample (atomicMin returned "empty") writes its colour
 // (Gouraud over the covering triangle) and flags the pixel for the filter; a later hit that
-// wins (replaces a nearer key) marks the sample contested (a bit per sample, words of 32)
-// and appends its word once to a list, and resolve.comp recomputes the contested samples'
-// colours from the final keys. A later hit that loses changes nothing. So with no overdraw
+// wins (replaces a nearer key) marks the sample contested (a bit per sample, words of 32),
+// contest_list.comp lists the words with bits set, and resolve.comp recomputes the contested
+// samples' colours from the final keys. A later hit that loses changes nothing. So with no overdraw
 // (closed opaque surfaces after culling) no sample is visited twice. No per-pixel candidate lists: the
 // cost is one set-up per micropolygon plus a few edge tests per covered stratum.
 // Defines from the host: XS, YS (PixelSamples), SPP = XS * YS.
@@ -28,12 +28,10 @@ layout(std430, binding = 7) writeonly buffer SampleColor { vec4 sampleColor[]; }
 layout(std430, binding = 8) writeonly buffer PixelFlags { uint pixelFlags[]; };  // region
 // Contested sample bits: word pixInBand * MASK_WORDS + s / 32, bit s % 32.
 layout(std430, binding = 9) buffer Contested { uint contested[]; };
-// [0] = number of listed words, [1..3] resolve.comp's dispatch, [4..] the words' indices.
-layout(std430, binding = 10) buffer ContestList { uint contestList[]; };
 // band_bin.comp: the slots touching each band (workgroup g runs slot bandSlots[band *
 // numSlots + g]), and their count per band.
-layout(binding = 11) uniform usamplerBuffer bandSlots;  // R32UI
-layout(binding = 12) uniform usamplerBuffer bandInfo;   // RGBA32UI
+layout(binding = 10) uniform usamplerBuffer bandSlots;  // R32UI
+layout(binding = 11) uniform usamplerBuffer bandInfo;   // RGBA32UI
 
 #include "hide/micropolygon.glsl"
 
@@ -114,9 +112,7 @@ void main() {
             vec4(wts.x * c00 + wts.y * c10 + wts.z * c01 + wts.w * c11, 1.0);
         pixelFlags[y * pc.rw + x] = 1u;
       } else if (mine < previous) {
-        uint word = pixInBand * MASK_WORDS + s / 32u;
-        if (atomicOr(contested[word], 1u << (s % 32u)) == 0u)
-          contestList[4u + atomicAdd(contestList[0], 1u)] = word;
+        atomicOr(contested[pixInBand * MASK_WORDS + s / 32u], 1u << (s % 32u));
       }
     }
   }

@@ -127,11 +127,13 @@ class HiderImpl final : public Hider {
                                                  "shaderBufferInt64Atomics)"
                                                : "subgroup arithmetic in compute shaders") +
                       ", which the hider needs");
-    std::vector<vk::BindingKind> rasterKinds = poolKinds(13);
+    std::vector<vk::BindingKind> rasterKinds = poolKinds(12);
     rasterKinds[4] = vk::BindingKind::TexelRg32ui;     // rects
-    rasterKinds[11] = vk::BindingKind::TexelR32ui;     // band slots
-    rasterKinds[12] = vk::BindingKind::TexelRgba32ui;  // band info
-    raster_ = kernel(ctx_, "hide/raster.comp", strata, 13, sizeof(RasterPush), rasterKinds);
+    rasterKinds[10] = vk::BindingKind::TexelR32ui;     // band slots
+    rasterKinds[11] = vk::BindingKind::TexelRgba32ui;  // band info
+    raster_ = kernel(ctx_, "hide/raster.comp", strata, 12, sizeof(RasterPush), rasterKinds);
+    contestList_ = kernel(ctx_, "hide/contest_list.comp", "", 2, sizeof(ScanPush),
+                          {vk::BindingKind::TexelR32ui, vk::BindingKind::Storage});
     resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 8, sizeof(ResolvePush), poolKinds(8));
     resolveArgs_ = kernel(ctx_, "hide/resolve_args.comp", "", 1, sizeof(ScanPush));
     filter_ = kernel(
@@ -395,9 +397,9 @@ class HiderImpl final : public Hider {
                      binned ? 1u : 0u};
       const vk::Buffer& bandSlotsOrAny = binned ? bandSlots : rects;
       const vk::Buffer& bandInfoOrAny = binned ? bandInfo : rects;
-      vk::BufferRange rsb[] = {verts_[0],   verts_[1],      verts_[2],    gridInfo_,  rects,
-                               sampleKeys,  statsBuf,       sampleColor,  pixelFlags, contested,
-                               contestList, bandSlotsOrAny, bandInfoOrAny};
+      vk::BufferRange rsb[] = {verts_[0],  verts_[1],  verts_[2],      gridInfo_,
+                               rects,      sampleKeys, statsBuf,       sampleColor,
+                               pixelFlags, contested,  bandSlotsOrAny, bandInfoOrAny};
       if (binned)
         cmd->dispatchIndirect(*raster_, rsb, &rsp, sizeof(rsp), bandInfo,
                               size_t(bandIndex) * 16 + 4);
@@ -408,6 +410,10 @@ class HiderImpl final : public Hider {
       cmd->barrier();
       // Pixels where opaque micropolygons overlap get their colours from the final keys.
       cmd->beginPass("hide.resolve");
+      ScanPush lp{uint32_t(bandPixels * maskWords), {0, 0, 0}};
+      vk::BufferRange lb[] = {contested, contestList};
+      dispatch2D(*cmd, *contestList_, lb, &lp, sizeof(lp), ceilDiv(bandPixels * maskWords, 64));
+      cmd->barrier();
       ScanPush ap{std::min(spp, 32u), {0, 0, 0}};
       vk::BufferRange ab[] = {contestList};
       cmd->dispatch(*resolveArgs_, ab, &ap, sizeof(ap), 1);
@@ -593,7 +599,7 @@ class HiderImpl final : public Hider {
   }
   std::string sampleDefines_;
   std::shared_ptr<vk::Pipeline> project_, setup_, scan_, scanAdd_, rowOffsets_, scatter_, sample_,
-      raster_, resolve_, resolveArgs_, bandBin_, bandArgs_, filter_;
+      raster_, resolve_, resolveArgs_, contestList_, bandBin_, bandArgs_, filter_;
   vk::Buffer verts_[3], gridInfo_;
   std::vector<vk::Buffer> retired_;
   uint32_t slots_ = 0, capacity_ = 0;
