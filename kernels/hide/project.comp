@@ -13,7 +13,8 @@ struct TslGrid {
   uint pad1, pad2, pad3, pad4;
 };
 layout(std430, binding = 0) readonly buffer Grids { TslGrid grids[]; };
-layout(std430, binding = 1) readonly buffer Points { float points[]; };
+// The batch's point blocks, read as a texel buffer (R32F; gathered for all lanes at once).
+layout(binding = 1) uniform samplerBuffer points;
 layout(std430, binding = 2) writeonly buffer Verts0 { vec4 verts0[]; };
 layout(std430, binding = 3) writeonly buffer Verts1 { vec4 verts1[]; };
 layout(std430, binding = 4) writeonly buffer Verts2 { float verts2[]; };
@@ -42,15 +43,15 @@ void main() {
   }
   if (k >= n || n > TSL_MAX_GRID_POINTS) return;
   uint base = grid.dataBase + k;
-  vec4 P = vec4(points[base + TSL_ROW_P * TSL_MAX_GRID_POINTS],
-                points[base + (TSL_ROW_P + 1u) * TSL_MAX_GRID_POINTS],
-                points[base + (TSL_ROW_P + 2u) * TSL_MAX_GRID_POINTS], 1.0);
-  vec3 Ci = vec3(points[base + TSL_ROW_CI * TSL_MAX_GRID_POINTS],
-                 points[base + (TSL_ROW_CI + 1u) * TSL_MAX_GRID_POINTS],
-                 points[base + (TSL_ROW_CI + 2u) * TSL_MAX_GRID_POINTS]);
-  vec3 Oi = vec3(points[base + TSL_ROW_OI * TSL_MAX_GRID_POINTS],
-                 points[base + (TSL_ROW_OI + 1u) * TSL_MAX_GRID_POINTS],
-                 points[base + (TSL_ROW_OI + 2u) * TSL_MAX_GRID_POINTS]);
+  vec4 P = vec4(texelFetch(points, int(base + TSL_ROW_P * TSL_MAX_GRID_POINTS)).x,
+                texelFetch(points, int(base + (TSL_ROW_P + 1u) * TSL_MAX_GRID_POINTS)).x,
+                texelFetch(points, int(base + (TSL_ROW_P + 2u) * TSL_MAX_GRID_POINTS)).x, 1.0);
+  vec3 Ci = vec3(texelFetch(points, int(base + TSL_ROW_CI * TSL_MAX_GRID_POINTS)).x,
+                 texelFetch(points, int(base + (TSL_ROW_CI + 1u) * TSL_MAX_GRID_POINTS)).x,
+                 texelFetch(points, int(base + (TSL_ROW_CI + 2u) * TSL_MAX_GRID_POINTS)).x);
+  vec3 Oi = vec3(texelFetch(points, int(base + TSL_ROW_OI * TSL_MAX_GRID_POINTS)).x,
+                 texelFetch(points, int(base + (TSL_ROW_OI + 1u) * TSL_MAX_GRID_POINTS)).x,
+                 texelFetch(points, int(base + (TSL_ROW_OI + 2u) * TSL_MAX_GRID_POINTS)).x);
   float w = dot(pc.row3, P);
   vec2 r = vec2(dot(pc.row0, P), dot(pc.row1, P)) / w;
   // A vertex that does not project (behind the eye) gets a NaN position; the setup pass
