@@ -93,8 +93,8 @@ std::string findDisplayModule(const std::string& type);
 // as bytes for 8-bit files (bytes), else as floats (values; quantized values as floats).
 struct PixelData {
   std::vector<std::string> channels;  // "R", "G", "B", "A", "Z"
-  vk::HostVector<float> values;       // bits 16 and 32
-  vk::HostVector<uint8_t> bytes;      // bits 8: what the file holds, no float copy
+  vk::HostArray<float> values;        // bits 16 and 32 (prepare() writes every element)
+  vk::HostArray<uint8_t> bytes;       // bits 8: what the file holds, no float copy
   bool quantized = false;             // colour/alpha channels hold integers
   int bits = 32;                      // 8, 16 or 32 (float)
 };
