@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <thread>
 #include <unordered_map>
 
 #include "compiler/spirv/GlslToSpirv.h"
@@ -553,15 +554,32 @@ void Renderer::renderWorld(const state::World& world) {
     geom::SplitOptions so;
     so.maxGridPoints = TSL_MAX_GRID_POINTS;
     so.cullMargin = std::max(opt.filterWidth[0], opt.filterWidth[1]) * 0.5 + 1;
-    geom::SplitStats ss;
-    std::vector<geom::GridDesc> out;
-    for (uint32_t i = 0; i < prims.size(); ++i) {
-      out.clear();
-      geom::splitPrimitive(prims[i].prim, i, cam, so, &out, &ss);
-      for (const geom::GridDesc& d : out) grids.push_back({d, prims[i].group});
+    // Primitives split independently: contiguous ranges on the machine's cores (400 spheres:
+    // about 100 ms on one core, longer than the context creation it overlaps), merged in
+    // primitive order, so the grids are the same as a serial split's.
+    const size_t n = prims.size();
+    const size_t parts = std::clamp<size_t>(
+        std::min<size_t>(std::thread::hardware_concurrency(), 8), 1, std::max<size_t>(n / 16, 1));
+    std::vector<std::vector<GridRec>> partGrids(parts);
+    std::vector<geom::SplitStats> partStats(parts);
+    auto splitRange = [&](size_t part) {
+      std::vector<geom::GridDesc> out;
+      for (size_t i = n * part / parts; i < n * (part + 1) / parts; ++i) {
+        out.clear();
+        geom::splitPrimitive(prims[i].prim, uint32_t(i), cam, so, &out, &partStats[part]);
+        for (const geom::GridDesc& d : out) partGrids[part].push_back({d, prims[i].group});
+      }
+    };
+    std::vector<std::future<void>> running;
+    for (size_t part = 1; part < parts; ++part)
+      running.push_back(std::async(std::launch::async, splitRange, part));
+    splitRange(0);
+    for (auto& f : running) f.get();  // rethrows a part's exception
+    for (size_t part = 0; part < parts; ++part) {
+      grids.insert(grids.end(), partGrids[part].begin(), partGrids[part].end());
+      st.culled += partStats[part].culled;
+      st.eyeSplitDiscarded += partStats[part].eyeSplitDiscarded;
     }
-    st.culled = ss.culled;
-    st.eyeSplitDiscarded = ss.eyeSplitDiscarded;
   }
   std::stable_sort(grids.begin(), grids.end(),
                    [](const GridRec& a, const GridRec& b) { return a.group < b.group; });
