@@ -2423,8 +2423,14 @@ class Gen {
     // only, so the preload below reads them as scalars.
     if (gridWords_ + lightWords_ > 0)
       s += "  tsl_luBase = tsl_pc.uniformBase + tsl_pc.numGrids * TSL_GRID_UNIFORM_WORDS;\n";
-    s += lightPreload();
-    if (gridWords_ + lightWords_ > 0) s += prologueMain();
+    // Split kernels (linkGroupSpirv with a prologue module): TSL_NO_PROLOGUE leaves the
+    // prologue out of the shading kernel, TSL_PROLOGUE_ONLY makes the prologue kernel. On
+    // lavapipe an untaken branch still runs its memory operations lane by lane with an empty
+    // mask, so a shading kernel that carries the prologue pays for it at every point.
+    s += "#ifndef TSL_PROLOGUE_ONLY\n" + lightPreload() + "#endif\n";
+    if (gridWords_ + lightWords_ > 0)
+      s += "#ifndef TSL_NO_PROLOGUE\n" + prologueMain() + "#endif\n";
+    s += "#ifdef TSL_PROLOGUE_ONLY\n}\n#else\n";
     s +=
         "  if (gl_WorkGroupID.x >= tsl_pc.numGrids) return;\n"
         "  tsl_grid = tsl_grids[tsl_pc.firstGrid + gl_WorkGroupID.x];\n"
@@ -2477,7 +2483,7 @@ class Gen {
     s += outputRows(g_.displacement, "tsl_grid.displacementParams");
     s += outputRows(g_.surface, "tsl_grid.surfaceParams");
     s += outputRows(g_.atmosphere, "tsl_grid.atmosphereParams");
-    s += "  }\n}\n";
+    s += "  }\n}\n#endif\n";
     return s;
   }
   // Output parameters bound to a point-block row (header word = row) are written back

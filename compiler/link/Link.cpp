@@ -408,26 +408,44 @@ std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
 std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
                                      const std::function<uint32_t(const std::string&)>& intern,
                                      std::string* error, GroupQueries* queries) {
+  return linkGroupSpirv(group, intern, error, queries, nullptr);
+}
+
+std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
+                                     const std::function<uint32_t(const std::string&)>& intern,
+                                     std::string* error, GroupQueries* queries,
+                                     std::vector<uint32_t>* prologue) {
+  if (prologue) prologue->clear();
   std::vector<Diagnostic> diags;
   std::string glsl = link(group, intern, &diags, queries);
   if (glsl.empty()) {
     if (error) *error = "shading group link failed:\n" + formatDiagnostics(diags);
     return {};
   }
-  spirv::GlslOptions go;
-  go.name = "group";
-  go.optimize = false;
-  // The short list: lavapipe builds the kernel 2-3x faster, the result is cached with the
-  // SPIR-V, and the full list would cost several times glslang's compile on a cold cache.
-  // TESSERA_SL_OPT=0 hands the driver glslang's output as it is (for A/B).
-  const char* env = std::getenv("TESSERA_SL_OPT");
-  go.quickOptimize = !(env && std::strcmp(env, "0") == 0);
-  spirv::GlslResult r = spirv::compileCompute(glsl, go);
-  if (!r.ok) {
-    if (error) *error = "internal compiler error: shading group GLSL does not compile:\n" + r.log;
-    return {};
+  // The generated main() guards its prologue with these macros (Codegen mainFunction()).
+  const bool split = prologue && glsl.find("#ifndef TSL_NO_PROLOGUE") != std::string::npos;
+  auto compile = [&](const char* define) -> std::vector<uint32_t> {
+    std::string source = glsl;
+    if (*define) source.insert(source.find('\n') + 1, define);  // after #version
+    spirv::GlslOptions go;
+    go.name = "group";
+    go.optimize = false;
+    // The short list: lavapipe builds the kernel 2-3x faster, the result is cached with the
+    // SPIR-V, and the full list would cost several times glslang's compile on a cold cache.
+    // TESSERA_SL_OPT=0 hands the driver glslang's output as it is (for A/B).
+    const char* env = std::getenv("TESSERA_SL_OPT");
+    go.quickOptimize = !(env && std::strcmp(env, "0") == 0);
+    spirv::GlslResult r = spirv::compileCompute(source, go);
+    if (!r.ok && error)
+      *error = "internal compiler error: shading group GLSL does not compile:\n" + r.log;
+    return r.ok ? std::move(r.spirv) : std::vector<uint32_t>{};
+  };
+  std::vector<uint32_t> shading = compile(split ? "#define TSL_NO_PROLOGUE 1\n" : "");
+  if (split && !shading.empty()) {
+    *prologue = compile("#define TSL_PROLOGUE_ONLY 1\n");
+    if (prologue->empty()) return {};
   }
-  return std::move(r.spirv);
+  return shading;
 }
 
 std::string formatPrintfMessages(const uint32_t* words, size_t count,

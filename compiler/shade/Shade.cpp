@@ -429,8 +429,9 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
 
   std::string linkError;
   sl::GroupQueries queries;
+  std::vector<uint32_t> prologueSpirv;  // the uniform prologue's own kernel, as the renderer has
   std::vector<uint32_t> spirv = sl::linkGroupSpirv(
-      group, [&](const std::string& s) { return intern(s); }, &linkError, &queries);
+      group, [&](const std::string& s) { return intern(s); }, &linkError, &queries, &prologueSpirv);
   if (spirv.empty()) {
     r.error = "linking the shading group failed:\n" + linkError;
     return r;
@@ -554,6 +555,12 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
     desc.numBuffers = 9;
     desc.pushConstantBytes = sizeof(abi::TslShadePush);
     auto pipeline = ctx.pipeline(desc);
+    std::shared_ptr<vk::Pipeline> prologue = pipeline;
+    if (!prologueSpirv.empty()) {
+      desc.name += " (uniform prologue)";
+      desc.spirv = std::move(prologueSpirv);
+      prologue = ctx.pipeline(desc);
+    }
     // The uniform prologue's values (shading_abi.h): one region per dispatch below.
     const uint32_t numLights = uint32_t(lightRecords.size());
     std::vector<abi::TslShadePush> pushes;
@@ -578,7 +585,7 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
     if (queries.uniforms.any()) {
       for (abi::TslShadePush push : pushes) {
         push.prologue = 1;
-        cmd->dispatch(*pipeline, ranges, &push, sizeof push,
+        cmd->dispatch(*prologue, ranges, &push, sizeof push,
                       (push.numGrids + numLights + TSL_MAX_GRID_POINTS - 1) / TSL_MAX_GRID_POINTS);
       }
       cmd->barrier();

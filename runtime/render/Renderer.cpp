@@ -76,6 +76,7 @@ struct Group {
   // The instances' values of the specialised parameters (sl::ParamInfo::specialised).
   std::optional<sl::InstanceValues> displacementValues, surfaceValues, atmosphereValues;
   std::shared_ptr<vk::Pipeline> pipeline;
+  std::shared_ptr<vk::Pipeline> prologue;  // the uniform prologue's kernel, where it has one
   bool failed = false;
   sl::GroupQueries queries;  // attribute(), option() ... answered per primitive (HostQueries.h)
   // The light list every primitive of the group has (sl::GroupDesc::fixedLights); unset: the
@@ -615,24 +616,31 @@ void Renderer::renderWorld(const state::World& world) {
         std::fclose(f);
       }
     }
-    std::vector<uint32_t> spirv = sl::linkGroupSpirv(desc, internFn, &error, &g.queries);
+    std::vector<uint32_t> prologueSpirv;
+    std::vector<uint32_t> spirv =
+        sl::linkGroupSpirv(desc, internFn, &error, &g.queries, &prologueSpirv);
     if (spirv.empty()) {
       g.failed = true;
       report(rib::Severity::Error, {world.sourceFile, 0},
              "shading group (surface \"" + g.surface->name + "\") failed to build: " + error);
       continue;
     }
-    std::string key = std::to_string(spirv::hash64(spirv.data(), spirv.size() * 4));
-    auto it = groupPipelines_.find(key);
-    if (it == groupPipelines_.end()) {
+    // Pipelines are memoised by SPIR-V in the context; the prologue's kernel is built on
+    // another core meanwhile.
+    auto build = [this](std::vector<uint32_t> code, std::string name) {
       vk::PipelineDesc pd;
-      pd.name = "shade " + g.surface->name;
-      pd.spirv = std::move(spirv);
+      pd.name = std::move(name);
+      pd.spirv = std::move(code);
       pd.numBuffers = 9;
       pd.pushConstantBytes = sizeof(abi::TslShadePush);
-      it = groupPipelines_.emplace(key, ctx().pipeline(pd)).first;
-    }
-    g.pipeline = it->second;
+      return ctx().pipeline(pd);
+    };
+    std::future<std::shared_ptr<vk::Pipeline>> prologue;
+    if (!prologueSpirv.empty())
+      prologue = std::async(std::launch::async, build, std::move(prologueSpirv),
+                            "shade " + g.surface->name + " (uniform prologue)");
+    g.pipeline = build(std::move(spirv), "shade " + g.surface->name);
+    if (prologue.valid()) g.prologue = prologue.get();
   }
   st.groups = std::count(used.begin(), used.end(), true);
   st.hostMs["link"] += msSince(t0);
@@ -805,7 +813,7 @@ void Renderer::renderWorld(const state::World& world) {
         abi::TslShadePush push = pushes[r];
         push.prologue = 1;
         cl->dispatch(
-            *g.pipeline, bufs, &push, sizeof(push),
+            g.prologue ? *g.prologue : *g.pipeline, bufs, &push, sizeof(push),
             (push.numGrids + push.numLights + TSL_MAX_GRID_POINTS - 1) / TSL_MAX_GRID_POINTS);
       }
       cl->endPass();

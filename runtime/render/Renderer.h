@@ -75,7 +75,6 @@ class Renderer : public state::WorldRenderer {
   RenderOptions options_;
   state::DiagnosticSink diagnostics_;
   ShaderLibrary library_;
-  std::map<std::string, std::shared_ptr<vk::Pipeline>> groupPipelines_;  // by group key
   hider::Image lastImage_;
   FrameStats lastStats_;
   std::set<std::string> unsupportedWarned_;

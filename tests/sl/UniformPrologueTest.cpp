@@ -10,6 +10,7 @@
 #include <string>
 
 #include "compiler/shade/Shade.h"
+#include "compiler/spirv/GlslToSpirv.h"
 #include "runtime/vk/testing/GpuTest.h"
 #include "tessera/sl/Shader.h"
 
@@ -94,6 +95,37 @@ TEST(UniformPrologue, UniformLocalsAndCallsMoveToThePrologue) {
     EXPECT_GE(count(prologue, f), 1u) << f << " missing from the prologue:\n" << prologue;
   }
   EXPECT_NE(l.glsl.find("if (tsl_pc.prologue != 0u)"), std::string::npos);
+}
+
+// The renderer's split kernels (linkGroupSpirv with a prologue module): the prologue is a
+// kernel of its own and the shading kernel goes without it; a group without uniform values
+// gets one kernel, the same as the four-argument form's. (tessera_shade dispatches the split
+// kernels, so the GPU tests below check their values.)
+TEST(UniformPrologue, TheRenderersPrologueIsAKernelOfItsOwn) {
+  auto s = compile(kSurface);
+  ASSERT_TRUE(s);
+  for (bool specialised : {true, false}) {
+    sl::GroupDesc g;
+    g.surface = s.get();
+    if (specialised) g.surfaceValues = sl::InstanceValues{};
+    sl::GroupQueries q;
+    std::string error;
+    std::vector<uint32_t> prologue;
+    std::vector<uint32_t> shading = sl::linkGroupSpirv(g, internId, &error, &q, &prologue);
+    std::vector<uint32_t> combined = sl::linkGroupSpirv(g, internId, &error, &q);
+    ASSERT_FALSE(shading.empty()) << error;
+    EXPECT_EQ(tessera::spirv::validate(shading), "");
+    if (!specialised) {
+      EXPECT_TRUE(prologue.empty());
+      EXPECT_EQ(shading, combined);
+      continue;
+    }
+    ASSERT_FALSE(prologue.empty());
+    EXPECT_EQ(tessera::spirv::validate(prologue), "");
+    // Each is smaller than the kernel that carries both.
+    EXPECT_LT(shading.size(), combined.size());
+    EXPECT_LT(prologue.size(), combined.size());
+  }
 }
 
 TEST(UniformPrologue, WhatVariesOrIsWrittenStaysPerPoint) {

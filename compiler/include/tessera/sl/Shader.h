@@ -249,6 +249,15 @@ std::string linkGroup(const GroupDesc& group,
 std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
                                      const std::function<uint32_t(const std::string&)>& intern,
                                      std::string* error, GroupQueries* queries);
+// Also with the uniform prologue as a kernel of its own: where the group has uniform values
+// (queries->uniforms.any()), `prologue` receives the kernel to dispatch with pc.prologue = 1
+// and the returned shading kernel has no prologue in it (on lavapipe an untaken branch still
+// costs its memory operations at every point); else `prologue` is left empty and the
+// returned kernel is the same as the four-argument form's.
+std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
+                                     const std::function<uint32_t(const std::string&)>& intern,
+                                     std::string* error, GroupQueries* queries,
+                                     std::vector<uint32_t>* prologue);
 
 // printf() output of a shading dispatch: decodes the records of the messages buffer
 // (binding 7, layout in shading_abi.h) into text, one record after the other, sorted by
