@@ -19,7 +19,7 @@ void main() {
   uint i = k % g.nu, j = k / g.nu;
   float u = mix(g.u0, g.u1, float(i) / float(g.nu - 1u));
   float v = mix(g.v0, g.v1, float(j) / float(g.nv - 1u));
-  uint basis = pr[g.prim + 22u], Pd = pr[g.prim + 19u];
+  uint basis = prw(g.prim + 22u), Pd = prw(g.prim + 19u);
   float wu[4], dwu[4], wv[4], dwv[4];
   weights(basis, u, wu, dwu);
   weights(basis + 16u, v, wv, dwv);
@@ -27,7 +27,7 @@ void main() {
   for (uint b = 0u; b < 4u; ++b)
     for (uint a = 0u; a < 4u; ++a) {
       uint q = b * 4u + a;
-      dice_ci[q] = pr[g.faceBase + q];
+      dice_ci[q] = prw(g.faceBase + q);
       dice_cw[q] = wu[a] * wv[b];
       vec3 x = prv3(Pd + dice_ci[q] * 3u);
       P += dice_cw[q] * x;
@@ -51,7 +51,7 @@ void main() {
     fallback = cross(du2, dv2);
   }
   writeGlobals(g, k, u, v, P, dPdu, dPdv, fallback);
-  uvec4 vi = uvec4(pr[g.faceBase + 16u], pr[g.faceBase + 17u], pr[g.faceBase + 18u],
-                   pr[g.faceBase + 19u]);
-  writePrimvars(g, k, u, v, vi, pr[g.faceBase + 20u]);
+  uvec4 vi = uvec4(prw(g.faceBase + 16u), prw(g.faceBase + 17u), prw(g.faceBase + 18u),
+                   prw(g.faceBase + 19u));
+  writePrimvars(g, k, u, v, vi, prw(g.faceBase + 20u));
 }

@@ -10,8 +10,8 @@ void main() {
   uint i = k % g.nu, j = k / g.nu;
   float u = mix(g.u0, g.u1, float(i) / float(g.nu - 1u));
   float v = mix(g.v0, g.v1, float(j) / float(g.nv - 1u));
-  uvec4 vi = uvec4(pr[g.faceBase], pr[g.faceBase + 1u], pr[g.faceBase + 2u], pr[g.faceBase + 3u]);
-  uint Pd = pr[g.prim + 19u];
+  uvec4 vi = uvec4(prw(g.faceBase), prw(g.faceBase + 1u), prw(g.faceBase + 2u), prw(g.faceBase + 3u));
+  uint Pd = prw(g.prim + 19u);
   vec3 a = prv3(Pd + vi[0] * 3u), b = prv3(Pd + vi[1] * 3u);
   vec3 c = prv3(Pd + vi[2] * 3u), d = prv3(Pd + vi[3] * 3u);
   vec3 P = (1.0 - u) * (1.0 - v) * a + u * (1.0 - v) * b + (1.0 - u) * v * c + u * v * d;
@@ -21,5 +21,5 @@ void main() {
   // edge, where dPdu vanishes).
   vec3 fallback = cross(d - a, c - b);
   writeGlobals(g, k, u, v, P, dPdu, dPdv, fallback);
-  writePrimvars(g, k, u, v, vi, pr[g.faceBase + 4u]);
+  writePrimvars(g, k, u, v, vi, prw(g.faceBase + 4u));
 }

@@ -4,12 +4,17 @@
 // invocation k is grid vertex k = j * nu + i. Layout of the buffers: runtime/geom/DiceAbi.h.
 layout(local_size_x = 256) in;
 
-layout(std430, set = 0, binding = 0) readonly buffer DiceGrids { uint dg[]; };
+// The grid descriptors and primitive records are read as texel buffers (R32UI): lavapipe
+// gathers a texel fetch for all lanes at once but loads storage buffers lane by lane, and
+// every load after the kernel's first branch is such a load, taken or not.
+layout(set = 0, binding = 0) uniform usamplerBuffer diceGrids;
 layout(std430, set = 0, binding = 1) buffer Points { float points[]; };
-layout(std430, set = 0, binding = 2) readonly buffer Prims { uint pr[]; };
+layout(set = 0, binding = 2) uniform usamplerBuffer prims;
 layout(push_constant) uniform DicePush { uint firstGrid, numGrids; } pc;
 
-float prf(uint i) { return uintBitsToFloat(pr[i]); }
+uint dgw(uint i) { return texelFetch(diceGrids, int(i)).x; }
+uint prw(uint i) { return texelFetch(prims, int(i)).x; }
+float prf(uint i) { return uintBitsToFloat(prw(i)); }
 vec3 prv3(uint i) { return vec3(prf(i), prf(i + 1u), prf(i + 2u)); }
 
 struct Grid {
@@ -21,17 +26,17 @@ struct Grid {
 Grid loadGrid() {
   uint g = (pc.firstGrid + gl_WorkGroupID.x) * 16u;
   Grid r;
-  r.nu = dg[g];
-  r.nv = dg[g + 1u];
-  r.base = dg[g + 2u];
-  r.prim = dg[g + 3u];
-  r.face = dg[g + 4u];
-  r.flags = dg[g + 5u];
-  r.u0 = uintBitsToFloat(dg[g + 6u]);
-  r.u1 = uintBitsToFloat(dg[g + 7u]);
-  r.v0 = uintBitsToFloat(dg[g + 8u]);
-  r.v1 = uintBitsToFloat(dg[g + 9u]);
-  r.faceBase = pr[r.prim + 20u] + r.face * pr[r.prim + 21u];
+  r.nu = dgw(g);
+  r.nv = dgw(g + 1u);
+  r.base = dgw(g + 2u);
+  r.prim = dgw(g + 3u);
+  r.face = dgw(g + 4u);
+  r.flags = dgw(g + 5u);
+  r.u0 = uintBitsToFloat(dgw(g + 6u));
+  r.u1 = uintBitsToFloat(dgw(g + 7u));
+  r.v0 = uintBitsToFloat(dgw(g + 8u));
+  r.v1 = uintBitsToFloat(dgw(g + 9u));
+  r.faceBase = prw(r.prim + 20u) + r.face * prw(r.prim + 21u);
   return r;
 }
 
@@ -90,11 +95,11 @@ uint dice_ci[16];
 float dice_cw[16];
 #endif
 void writePrimvars(Grid g, uint k, float u, float v, uvec4 vi, uint uniformIndex) {
-  uint n = pr[g.prim + 17u], table = pr[g.prim + 18u];
+  uint n = prw(g.prim + 17u), table = prw(g.prim + 18u);
   vec4 bw = vec4((1.0 - u) * (1.0 - v), u * (1.0 - v), (1.0 - u) * v, u * v);
   for (uint r = 0u; r < n; ++r) {
     uint rec = table + r * 4u;
-    uint row = pr[rec], comps = pr[rec + 1u], interp = pr[rec + 2u], data = pr[rec + 3u];
+    uint row = prw(rec), comps = prw(rec + 1u), interp = prw(rec + 2u), data = prw(rec + 3u);
     for (uint c = 0u; c < comps; ++c) {
       float x;
       if (interp == 0u) {

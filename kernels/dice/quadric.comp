@@ -60,7 +60,7 @@ void main() {
   uint i = k % g.nu, j = k / g.nu;
   float u = mix(g.u0, g.u1, float(i) / float(g.nu - 1u));
   float v = mix(g.v0, g.v1, float(j) / float(g.nv - 1u));
-  uint type = pr[g.prim + 16u], q = pr[g.prim + 19u];
+  uint type = prw(g.prim + 16u), q = prw(g.prim + 19u);
   vec3 P, du, dv;
   quadric(type, q, u, v, P, du, dv);
   mat4 m = objectToCamera(g.prim);

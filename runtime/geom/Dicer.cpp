@@ -141,6 +141,8 @@ const vk::Pipeline& DiceKernels::pipeline(Family f) {
     d.spirv = std::move(r.spirv);
     d.numBuffers = 3;
     d.pushConstantBytes = 8;
+    d.bindingKinds = {vk::BindingKind::TexelR32ui, vk::BindingKind::Storage,
+                      vk::BindingKind::TexelR32ui};
     p = ctx_.pipeline(d);
   }
   return *p;
