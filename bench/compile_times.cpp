@@ -124,8 +124,10 @@ int main(int argc, char** argv) {
       tessera::vk::PipelineDesc pd;
       pd.name = f.filename().string();
       pd.spirv = spirv;
-      pd.numBuffers = 8;
+      pd.numBuffers = TSL_SHADE_BINDINGS;
       pd.pushConstantBytes = sizeof(tessera::abi::TslShadePush);
+      pd.bindingKinds.assign(TSL_SHADE_BINDINGS, tessera::vk::BindingKind::Storage);
+      pd.bindingKinds[9] = tessera::vk::BindingKind::TexelR32ui;  // params (shading_abi.h)
       auto t0 = Clock::now();
       try {
         std::shared_ptr<tessera::vk::Pipeline> p = c->pipeline(pd);
@@ -133,7 +135,8 @@ int main(int argc, char** argv) {
         // lavapipe compiles the shader to machine code at its first dispatch: one workgroup
         // of an empty batch (numGrids = 0 returns at once) measures that.
         std::vector<tessera::vk::Buffer> bufs;
-        for (int b = 0; b < 8; ++b) bufs.push_back(c->createBuffer(256, "compile_times"));
+        for (uint32_t b = 0; b < TSL_SHADE_BINDINGS; ++b)
+          bufs.push_back(c->createBuffer(256, "compile_times"));
         std::vector<tessera::vk::BufferRange> ranges(bufs.begin(), bufs.end());
         tessera::abi::TslShadePush push{};
         t0 = Clock::now();

@@ -344,7 +344,7 @@ class Gen {
                                                    : "void " + f->glsl + "(uint tsl_pb)";
       indent_ = 1;
       std::string body = ind() + "tsl_lit = false;\n";
-      if (kind_ != ShaderKind::Light) body += ind() + "tsl_shaderMat = tsl_params[tsl_pb];\n";
+      if (kind_ != ShaderKind::Light) body += ind() + "tsl_shaderMat = tsl_pw(tsl_pb);\n";
       uniformValues_.clear();
       hoistedLocals_.clear();
       paramSlotVars_ = 0;
@@ -653,7 +653,7 @@ class Gen {
     prologues_.insert(f->glsl);
     indent_ = 1;
     std::string s = "void " + f->glsl + "_uniforms(uint tsl_pb) {\n";
-    if (kind_ != ShaderKind::Light) s += "  tsl_shaderMat = tsl_params[tsl_pb];\n";
+    if (kind_ != ShaderKind::Light) s += "  tsl_shaderMat = tsl_pw(tsl_pb);\n";
     s += "  uint tsl_ub = " + uniformBase() + ";\n";
     s += paramLoads(f);
     for (size_t i = 0; i < paramSlotVars_; ++i) {
@@ -712,14 +712,14 @@ class Gen {
       std::string h = tmp("h");
       out += ind() + "{\n";
       ++indent_;
-      out += ind() + "uint " + h + " = tsl_params[tsl_pb + " + u32(uint32_t(i + 1)) + "];\n";
+      out += ind() + "uint " + h + " = tsl_pw(tsl_pb + " + u32(uint32_t(i + 1)) + ");\n";
       auto loadInline = [&](int e) {
         std::string at = "tsl_pb + " + u32(p.valueOffset + uint32_t(e) * per);
         switch (el.kind) {
           case TypeKind::Float:
             return "tsl_pf(" + at + ")";
           case TypeKind::String:
-            return "tsl_params[" + at + "]";
+            return "tsl_pw(" + at + ")";
           case TypeKind::Matrix:
             return "tsl_pm(" + at + ")";
           default:
@@ -2209,7 +2209,7 @@ class Gen {
     } else {
       s += std::string("  {\n") + "    tsl_shaderMat = " +
            (lightWords_ > 0 ? "tsl_uniforms[tsl_luBase + li * TSL_LIGHT_UNIFORM_WORDS]"
-                            : "tsl_params[lt.params]") +
+                            : "tsl_pw(lt.params)") +
            ";\n";
       for (size_t i = 0; i < g_.lights.size(); ++i) {
         const std::string& fn = g_.lights[i]->module->shader->glsl;
@@ -2403,7 +2403,7 @@ class Gen {
          "      TslLight lt = tsl_lights[li];\n"
          "      tsl_curLight = li;\n"
          "      tsl_curLightType = lt.shaderType;\n"
-         "      tsl_shaderMat = tsl_params[lt.params];\n"
+         "      tsl_shaderMat = tsl_pw(lt.params);\n"
          "      tsl_uniforms[tsl_luBase + li * TSL_LIGHT_UNIFORM_WORDS] = tsl_shaderMat;\n";
     bool first = true;
     for (size_t i = 0; i < g_.lights.size() && lightsLinked_; ++i) {
@@ -2432,8 +2432,11 @@ class Gen {
       s += "#ifndef TSL_NO_PROLOGUE\n" + prologueMain() + "#endif\n";
     s += "#ifdef TSL_PROLOGUE_ONLY\n}\n#else\n";
     s +=
+        // The grid's record is read before the first branch, where its address is the same
+        // for all lanes: scalar loads on lavapipe (lane by lane after a branch).
+        "  tsl_grid = tsl_grids[tsl_pc.firstGrid +\n"
+        "                       min(gl_WorkGroupID.x, max(tsl_pc.numGrids, 1u) - 1u)];\n"
         "  if (gl_WorkGroupID.x >= tsl_pc.numGrids) return;\n"
-        "  tsl_grid = tsl_grids[tsl_pc.firstGrid + gl_WorkGroupID.x];\n"
         "  tsl_k = gl_LocalInvocationID.x;\n"
         "  tsl_n = tsl_grid.nu * tsl_grid.nv;\n"
         "  tsl_kc = min(tsl_k, max(tsl_n, 1u) - 1u);\n"
@@ -2498,7 +2501,7 @@ class Gen {
       Type el = v->type.element();
       uint32_t per = el.kind == TypeKind::Matrix ? 16 : el.isTriple() ? 3 : 1;
       int n = v->type.arraySize > 0 ? v->type.arraySize : 1;
-      std::string h = "tsl_params[" + pb + " + " + u32(uint32_t(i + 1)) + "]";
+      std::string h = "tsl_pw(" + pb + " + " + u32(uint32_t(i + 1)) + ")";
       s += "    if (" + pb + " != TSL_NONE && " + h + " < " + u32(kParamDefault) + ") {\n";
       for (int e = 0; e < n; ++e) {
         std::string val = v->type.arraySize > 0 ? v->glsl + "[" + std::to_string(e) + "]" : v->glsl;

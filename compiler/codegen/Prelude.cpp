@@ -27,7 +27,8 @@ vec3 tsl_faceforward(vec3 n, vec3 i) { return dot(i, g_Ng) > 0.0 ? -n : n; }
 vec3 tsl_faceforward3(vec3 n, vec3 i, vec3 nref) { return dot(i, nref) > 0.0 ? -n : n; }
 vec3 tsl_refract(vec3 i, vec3 n, float eta) { float idn = dot(i, n); float k = 1.0 - eta * eta * (1.0 - idn * idn); return k < 0.0 ? vec3(0.0) : eta * i - (eta * idn + sqrt(k)) * n; }
 float tsl_depth(vec3 p) { vec4 r = tsl_matrices[TSL_MATRIX_CURRENT_TO_NDC] * vec4(p, 1.0); return r.w != 0.0 ? r.z / r.w : r.z; }
-float tsl_pf(uint at) { return uintBitsToFloat(tsl_params[at]); }
+uint tsl_pw(uint at) { return texelFetch(tsl_paramsIn, int(at)).x; }
+float tsl_pf(uint at) { return uintBitsToFloat(tsl_pw(at)); }
 vec3 tsl_pv(uint at) { return vec3(tsl_pf(at), tsl_pf(at + 1u), tsl_pf(at + 2u)); }
 mat4 tsl_pm(uint at) { mat4 m; for (int c = 0; c < 4; ++c) for (int r = 0; r < 4; ++r) m[c][r] = tsl_pf(at + uint(c * 4 + r)); return m; }
 float tsl_rf(uint row) { return tsl_points[tsl_grid.dataBase + row * TSL_MAX_GRID_POINTS + tsl_kc]; }

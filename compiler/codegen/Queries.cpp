@@ -83,7 +83,7 @@ bool queryType(const Type& t, BaseType* base, int* arraySize) {
 
 std::string queryReadCode(const HostQuery& q, const Type& outType, const std::string& out) {
   std::string at = "tsl_grid.queries + " + u32(q.offset);
-  std::string found = "(tsl_grid.queries != TSL_NONE && tsl_params[" + at + "] != 0u)";
+  std::string found = "(tsl_grid.queries != TSL_NONE && tsl_pw(" + at + ") != 0u)";
   uint32_t per = wordsOf(q.type);
   int n = outType.arraySize > 0 ? outType.arraySize : 1;
   std::string copy;
@@ -96,7 +96,7 @@ std::string queryReadCode(const HostQuery& q, const Type& outType, const std::st
         v = "tsl_pf(" + w + ")";
         break;
       case BaseType::String:
-        v = "tsl_params[" + w + "]";
+        v = "tsl_pw(" + w + ")";
         break;
       case BaseType::Matrix:
         v = "tsl_pm(" + w + ")";

@@ -552,8 +552,10 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
     vk::PipelineDesc desc;
     desc.name = "tessera-shade:" + main->name;
     desc.spirv = std::move(spirv);
-    desc.numBuffers = 9;
+    desc.numBuffers = TSL_SHADE_BINDINGS;
     desc.pushConstantBytes = sizeof(abi::TslShadePush);
+    desc.bindingKinds.assign(TSL_SHADE_BINDINGS, vk::BindingKind::Storage);
+    desc.bindingKinds[9] = vk::BindingKind::TexelR32ui;  // params (shading_abi.h)
     auto pipeline = ctx.pipeline(desc);
     std::shared_ptr<vk::Pipeline> prologue = pipeline;
     if (!prologueSpirv.empty()) {
@@ -579,8 +581,9 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
     }
     vk::Buffer bUniforms =
         ctx.createBuffer(std::max<size_t>(size_t(uniformWords) * 4, 16), "shade.uniforms");
-    const vk::BufferRange ranges[9] = {bGrids,    bPoints, bParams,   bLights,  bLists,
-                                       bMatrices, bSpaces, bMessages, bUniforms};
+    const vk::BufferRange ranges[TSL_SHADE_BINDINGS] = {bGrids,    bPoints,   bParams, bLights,
+                                                        bLists,    bMatrices, bSpaces, bMessages,
+                                                        bUniforms, bParams};
     auto cmd = ctx.begin();
     if (queries.uniforms.any()) {
       for (abi::TslShadePush push : pushes) {

@@ -17,6 +17,10 @@ layout(std430, set = 0, binding = 4) readonly buffer TslLightLists { uint tsl_li
 layout(std430, set = 0, binding = 5) readonly buffer TslMatrices { mat4 tsl_matrices[]; };
 layout(std430, set = 0, binding = 6) readonly buffer TslSpaces { uint tsl_spaceOfString[]; };
 layout(std430, set = 0, binding = 7) buffer TslMessages { uint tsl_messages[]; };
+// A read-only view of binding 2 (shading_abi.h): the kernel reads params through it.
+// lavapipe gathers a texel fetch for all lanes at once but runs storage-buffer loads lane by
+// lane (and every load after the kernel's first branch is such a load).
+layout(set = 0, binding = 9) uniform usamplerBuffer tsl_paramsIn;  // R32UI view of binding 2
 layout(push_constant) uniform TslShadePush {
   uint firstGrid, numGrids;
   float time, dtime;

@@ -631,8 +631,10 @@ void Renderer::renderWorld(const state::World& world) {
       vk::PipelineDesc pd;
       pd.name = std::move(name);
       pd.spirv = std::move(code);
-      pd.numBuffers = 9;
+      pd.numBuffers = TSL_SHADE_BINDINGS;
       pd.pushConstantBytes = sizeof(abi::TslShadePush);
+      pd.bindingKinds.assign(TSL_SHADE_BINDINGS, vk::BindingKind::Storage);
+      pd.bindingKinds[9] = vk::BindingKind::TexelR32ui;  // params (shading_abi.h)
       return ctx().pipeline(pd);
     };
     std::future<std::shared_ptr<vk::Pipeline>> prologue;
@@ -802,8 +804,9 @@ void Renderer::renderWorld(const state::World& world) {
     size_t uniformBytes = std::max<size_t>(size_t(uniformWords) * 4, 16);
     if (uniformsBuf.size() < uniformBytes)
       uniformsBuf = ctx().createBuffer(uniformBytes, "uniforms");
-    const vk::BufferRange bufs[9] = {gridBuf, pointsBuf, paramsBuf, lightsBuf,  listsBuf,
-                                     matBuf,  spaceBuf,  msgBuf,    uniformsBuf};
+    const vk::BufferRange bufs[TSL_SHADE_BINDINGS] = {gridBuf,     pointsBuf, paramsBuf, lightsBuf,
+                                                      listsBuf,    matBuf,    spaceBuf,  msgBuf,
+                                                      uniformsBuf, paramsBuf};
     if (uniformWords > 0) {
       // Uniform expressions once per grid and per light instance (shading_abi.h).
       cl->beginPass("shade.uniforms");

@@ -159,15 +159,21 @@ ShadeOutput shade(const ShadeInput& in) {
   messages[1] = uint32_t(messages.size());
   auto bGrids = vkt::upload(grids), bPoints = vkt::upload(in.block), bParams = vkt::upload(params),
        bLights = vkt::upload(lights), bLists = vkt::upload(lightLists),
-       bMats = vkt::upload(matrices), bSpaces = vkt::upload(spaces), bMsgs = vkt::upload(messages);
+       bMats = vkt::upload(matrices), bSpaces = vkt::upload(spaces), bMsgs = vkt::upload(messages),
+       bUniforms = vkt::upload(std::vector<uint32_t>(4, 0u));  // no prologue here
   TslShadePush push{};
   push.firstGrid = 0;
   push.numGrids = 1;
   push.time = 0;
   push.dtime = 0;
   try {
-    vkt::runCompute(out.glsl, {bGrids, bPoints, bParams, bLights, bLists, bMats, bSpaces, bMsgs},
-                    push, {1}, "sl_group");
+    // The bindings of shading_abi.h: binding 9 is params again, as a texel buffer.
+    std::vector<vk::BindingKind> kinds(TSL_SHADE_BINDINGS, vk::BindingKind::Storage);
+    kinds[9] = vk::BindingKind::TexelR32ui;
+    vkt::runCompute(
+        out.glsl,
+        {bGrids, bPoints, bParams, bLights, bLists, bMats, bSpaces, bMsgs, bUniforms, bParams},
+        &push, sizeof push, {1}, "sl_group", kinds);
   } catch (std::exception& e) {
     ADD_FAILURE() << e.what();
     return out;

@@ -18,6 +18,12 @@
  *                                       space" transform, or TSL_NONE
  *   binding 7  uint messages[]          printf records (see compiler docs), may be tiny
  *   binding 8  uint uniforms[]          the uniform prologue's values (below), may be tiny
+ *   binding 9  usamplerBuffer (R32UI)   the buffer of binding 2 again, as a uniform texel
+ *                                       buffer: the kernel reads params through it
+ *   (TSL_SHADE_BINDINGS in all; lavapipe gathers texel fetches for all lanes at once and
+ *   loads storage buffers lane by lane; GPUs read them through the texture cache. Points
+ *   stay a storage buffer for reads too: a texel view of the buffer the kernel also writes
+ *   is an intra-dispatch hazard to synchronization validation.)
  * Push constants: TslShadePush.
  *
  * Uniform prologue (GroupUniforms in tessera/sl/Shader.h: gridWords, lightWords > 0): the
@@ -87,6 +93,7 @@
 #define TESSERA_SHADING_ABI_H
 
 #define TSL_MAX_GRID_POINTS 256u /* one workgroup of 256 invocations shades one grid */
+#define TSL_SHADE_BINDINGS 10u   /* bindings of a shading-group dispatch (above) */
 #define TSL_NONE 0xFFFFFFFFu
 
 /* Point-block rows of the globals. */

@@ -72,7 +72,8 @@ Context& gpuContext() {
 }
 
 std::shared_ptr<Pipeline> computePipeline(const std::string& glsl, uint32_t numBuffers,
-                                          uint32_t pushBytes, const std::string& name) {
+                                          uint32_t pushBytes, const std::string& name,
+                                          std::vector<BindingKind> kinds) {
   testCacheDirectory();  // the SPIR-V cache goes to the test directory
   spirv::GlslOptions options;
   options.name = name;
@@ -83,13 +84,15 @@ std::shared_ptr<Pipeline> computePipeline(const std::string& glsl, uint32_t numB
   desc.spirv = std::move(compiled.spirv);
   desc.numBuffers = numBuffers;
   desc.pushConstantBytes = pushBytes;
+  desc.bindingKinds = std::move(kinds);
   return gpuContext().pipeline(desc);
 }
 
 void runCompute(const std::string& glsl, const std::vector<BufferRange>& buffers, const void* push,
-                size_t pushBytes, Groups groups, const std::string& name) {
+                size_t pushBytes, Groups groups, const std::string& name,
+                std::vector<BindingKind> kinds) {
   auto pipeline = computePipeline(glsl, static_cast<uint32_t>(buffers.size()),
-                                  static_cast<uint32_t>(pushBytes), name);
+                                  static_cast<uint32_t>(pushBytes), name, std::move(kinds));
   Context& ctx = gpuContext();
   auto commands = ctx.begin();
   commands->dispatch(*pipeline, buffers, push, pushBytes, groups.x, groups.y, groups.z);

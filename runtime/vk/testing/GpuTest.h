@@ -59,13 +59,16 @@ struct Groups {
 // Compiles a GLSL compute shader (through tessera_spirv, cached) and builds its pipeline with
 // `numBuffers` storage buffers at set 0, bindings 0..numBuffers-1, and `pushBytes` of push
 // constants. Throws vk::Error carrying glslang's log ("ERROR: name:line: ...") on failure.
+// `kinds`: the bindings' kinds where some are texel buffers (PipelineDesc::bindingKinds).
 std::shared_ptr<Pipeline> computePipeline(const std::string& glsl, uint32_t numBuffers,
-                                          uint32_t pushBytes, const std::string& name = "test");
+                                          uint32_t pushBytes, const std::string& name = "test",
+                                          std::vector<BindingKind> kinds = {});
 
 // Compiles `glsl`, dispatches it once over `groups` workgroups with `buffers` bound in order,
 // submits and waits. Buffers are visible to download() afterwards.
 void runCompute(const std::string& glsl, const std::vector<BufferRange>& buffers, const void* push,
-                size_t pushBytes, Groups groups, const std::string& name = "test");
+                size_t pushBytes, Groups groups, const std::string& name = "test",
+                std::vector<BindingKind> kinds = {});
 inline void runCompute(const std::string& glsl, const std::vector<BufferRange>& buffers,
                        Groups groups, const std::string& name = "test") {
   runCompute(glsl, buffers, nullptr, 0, groups, name);
