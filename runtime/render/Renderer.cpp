@@ -627,7 +627,8 @@ void Renderer::renderWorld(const state::World& world) {
     }
     // Pipelines are memoised by SPIR-V in the context; the prologue's kernel is built on
     // another core meanwhile.
-    auto build = [this](std::vector<uint32_t> code, std::string name) {
+    vk::Context& context = ctx();  // (waits for it the first time)
+    auto build = [&context](std::vector<uint32_t> code, std::string name) {
       vk::PipelineDesc pd;
       pd.name = std::move(name);
       pd.spirv = std::move(code);
@@ -635,7 +636,7 @@ void Renderer::renderWorld(const state::World& world) {
       pd.pushConstantBytes = sizeof(abi::TslShadePush);
       pd.bindingKinds.assign(TSL_SHADE_BINDINGS, vk::BindingKind::Storage);
       pd.bindingKinds[9] = vk::BindingKind::TexelR32ui;  // params (shading_abi.h)
-      return ctx().pipeline(pd);
+      return context.pipeline(pd);
     };
     std::future<std::shared_ptr<vk::Pipeline>> prologue;
     if (!prologueSpirv.empty())
