@@ -104,10 +104,10 @@ class HiderImpl final : public Hider {
     regionH_ = (cropY1_ - cropY0_) + 2 * my_;
     int layers = std::clamp(opt_.maxLayers, 1, 32);
     std::string layersDef = "#define MAX_LAYERS " + std::to_string(layers) + "\n";
-    project_ = kernel(ctx_, "hide/project.comp", "", 6, sizeof(ProjectPush),
-                      {vk::BindingKind::Storage, vk::BindingKind::TexelR32f,
-                       vk::BindingKind::Storage, vk::BindingKind::Storage,
-                       vk::BindingKind::Storage, vk::BindingKind::Storage});
+    project_ =
+        kernel(ctx_, "hide/project.comp", "", 6, sizeof(ProjectPush),
+               {vk::BindingKind::Storage, vk::BindingKind::TexelR32f, vk::BindingKind::Storage,
+                vk::BindingKind::Storage, vk::BindingKind::Storage, vk::BindingKind::Storage});
     setup_ = kernel(ctx_, "hide/setup.comp", "", 8, sizeof(SetupPush), poolKinds(8));
     bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
     bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
