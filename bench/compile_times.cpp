@@ -14,6 +14,7 @@
 
 #include <unistd.h>
 
+#include "compiler/shade/ShadingBindings.h"
 #include "compiler/spirv/GlslToSpirv.h"
 #include "runtime/vk/Context.h"
 #include "tessera/shading_abi.h"
@@ -121,13 +122,8 @@ int main(int argc, char** argv) {
       tessera::vk::ContextOptions c1;
       c1.pipelineCacheDir = d.string();
       std::unique_ptr<tessera::vk::Context> c = tessera::vk::Context::create(c1);
-      tessera::vk::PipelineDesc pd;
-      pd.name = f.filename().string();
-      pd.spirv = spirv;
-      pd.numBuffers = TSL_SHADE_BINDINGS;
-      pd.pushConstantBytes = sizeof(tessera::abi::TslShadePush);
-      pd.bindingKinds.assign(TSL_SHADE_BINDINGS, tessera::vk::BindingKind::Storage);
-      pd.bindingKinds[9] = tessera::vk::BindingKind::TexelR32ui;  // params (shading_abi.h)
+      tessera::vk::PipelineDesc pd =
+          tessera::sl::shadingGroupPipeline(f.filename().string(), spirv);
       auto t0 = Clock::now();
       try {
         std::shared_ptr<tessera::vk::Pipeline> p = c->pipeline(pd);

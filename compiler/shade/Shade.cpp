@@ -8,6 +8,7 @@
 #include <cstring>
 #include <map>
 
+#include "compiler/shade/ShadingBindings.h"
 #include "runtime/render/HostQueries.h"
 #include "runtime/state/GraphicsState.h"
 #include "runtime/vk/Context.h"
@@ -549,13 +550,8 @@ ShadeResult shade(vk::Context& ctx, const ShadeOptions& o) {
     messages[1] = uint32_t(messages.size());  // word 0: words used, word 1: capacity
     vk::Buffer bMessages = makeBuffer(messages.data(), messages.size() * 4, "shade.messages");
 
-    vk::PipelineDesc desc;
-    desc.name = "tessera-shade:" + main->name;
-    desc.spirv = std::move(spirv);
-    desc.numBuffers = TSL_SHADE_BINDINGS;
-    desc.pushConstantBytes = sizeof(abi::TslShadePush);
-    desc.bindingKinds.assign(TSL_SHADE_BINDINGS, vk::BindingKind::Storage);
-    desc.bindingKinds[9] = vk::BindingKind::TexelR32ui;  // params (shading_abi.h)
+    vk::PipelineDesc desc =
+        sl::shadingGroupPipeline("tessera-shade:" + main->name, std::move(spirv));
     auto pipeline = ctx.pipeline(desc);
     std::shared_ptr<vk::Pipeline> prologue = pipeline;
     if (!prologueSpirv.empty()) {

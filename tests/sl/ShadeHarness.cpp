@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "compiler/shade/ShadingBindings.h"
 #include "runtime/vk/testing/GpuTest.h"
 
 namespace tessera::sl::testing {
@@ -167,9 +168,8 @@ ShadeOutput shade(const ShadeInput& in) {
   push.time = 0;
   push.dtime = 0;
   try {
-    // The bindings of shading_abi.h: binding 9 is params again, as a texel buffer.
-    std::vector<vk::BindingKind> kinds(TSL_SHADE_BINDINGS, vk::BindingKind::Storage);
-    kinds[9] = vk::BindingKind::TexelR32ui;
+    // The bindings of shading_abi.h: params again as a texel buffer after the uniforms.
+    std::vector<vk::BindingKind> kinds = shadingGroupBindingKinds();
     vkt::runCompute(
         out.glsl,
         {bGrids, bPoints, bParams, bLights, bLists, bMats, bSpaces, bMsgs, bUniforms, bParams},
