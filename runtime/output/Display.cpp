@@ -15,10 +15,10 @@
 #include <future>
 #include <map>
 #include <mutex>
-#include <thread>
 #include <type_traits>
 
 #include "runtime/output/DisplayModule.h"
+#include "runtime/util/Parallel.h"
 
 namespace tessera::output {
 namespace {
@@ -290,15 +290,8 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
   // Pixels are independent (the dither noise is a hash of the pixel index): large images are
   // cut into ranges on the machine's cores (a 1080p frame: 40-75 ms on one core).
   auto fill = [&](auto* dst) {
-    const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
-    const size_t chunks = std::clamp<size_t>(n / 65536, 1, threads);
-    std::vector<std::future<void>> parts;
-    for (size_t c = 1; c < chunks; ++c)
-      parts.push_back(std::async(std::launch::async, [&, dst, c] {
-        fillRange(dst, n * c / chunks, n * (c + 1) / chunks);
-      }));
-    fillRange(dst, 0, n / chunks);
-    for (auto& f : parts) f.get();
+    const size_t chunks = hostWorkers(n / 65536);
+    forEachPart(chunks, [&](size_t c) { fillRange(dst, n * c / chunks, n * (c + 1) / chunks); });
   };
   if (bits == 8) {
     out.bytes.resize(n * nc);

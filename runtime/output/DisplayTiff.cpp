@@ -14,12 +14,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <future>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "runtime/output/DisplayModule.h"
+#include "runtime/util/Parallel.h"
 
 namespace {
 
@@ -76,13 +75,8 @@ bool writeIntegerStrips(TIFF* tif, const unsigned char* src, size_t rowBytes, ui
     }
     libdeflate_free_compressor(c);
   };
-  const uint32_t threads =
-      std::clamp<uint32_t>(std::thread::hardware_concurrency(), 1, std::min<uint32_t>(strips, 8));
-  std::vector<std::future<void>> workers;
-  for (uint32_t t = 1; t < threads; ++t)
-    workers.push_back(std::async(std::launch::async, encode, t, threads));
-  encode(0, threads);
-  for (auto& w : workers) w.get();
+  const uint32_t threads = uint32_t(tessera::hostWorkers(strips));
+  tessera::forEachPart(threads, [&](size_t t) { encode(uint32_t(t), threads); });
   for (uint32_t s = 0; s < strips; ++s) {
     if (failed[s]) {
       lastTiffError = "deflate failed on strip " + std::to_string(s);

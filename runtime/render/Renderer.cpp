@@ -11,9 +11,9 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <thread>
 #include <unordered_map>
 
+#include "compiler/shade/ShadingBindings.h"
 #include "compiler/spirv/GlslToSpirv.h"
 #include "runtime/geom/Dicer.h"
 #include "runtime/geom/Split.h"
@@ -21,6 +21,7 @@
 #include "runtime/render/HostQueries.h"
 #include "runtime/state/Camera.h"
 #include "runtime/state/SearchPath.h"
+#include "runtime/util/Parallel.h"
 #include "tessera/shading_abi.h"
 #include "tessera/sl/Shader.h"
 
@@ -558,24 +559,17 @@ void Renderer::renderWorld(const state::World& world) {
     // Primitives split independently: contiguous ranges on the machine's cores (400 spheres:
     // about 100 ms on one core, longer than the context creation it overlaps), merged in
     // primitive order, so the grids are the same as a serial split's.
-    const size_t n = prims.size();
-    const size_t parts = std::clamp<size_t>(
-        std::min<size_t>(std::thread::hardware_concurrency(), 8), 1, std::max<size_t>(n / 16, 1));
+    const size_t n = prims.size(), parts = hostWorkers(n / 16);
     std::vector<std::vector<GridRec>> partGrids(parts);
     std::vector<geom::SplitStats> partStats(parts);
-    auto splitRange = [&](size_t part) {
+    forEachPart(parts, [&](size_t part) {
       std::vector<geom::GridDesc> out;
       for (size_t i = n * part / parts; i < n * (part + 1) / parts; ++i) {
         out.clear();
         geom::splitPrimitive(prims[i].prim, uint32_t(i), cam, so, &out, &partStats[part]);
         for (const geom::GridDesc& d : out) partGrids[part].push_back({d, prims[i].group});
       }
-    };
-    std::vector<std::future<void>> running;
-    for (size_t part = 1; part < parts; ++part)
-      running.push_back(std::async(std::launch::async, splitRange, part));
-    splitRange(0);
-    for (auto& f : running) f.get();  // rethrows a part's exception
+    });
     for (size_t part = 0; part < parts; ++part) {
       grids.insert(grids.end(), partGrids[part].begin(), partGrids[part].end());
       st.culled += partStats[part].culled;
@@ -629,14 +623,7 @@ void Renderer::renderWorld(const state::World& world) {
     // another core meanwhile.
     vk::Context& context = ctx();  // (waits for it the first time)
     auto build = [&context](std::vector<uint32_t> code, std::string name) {
-      vk::PipelineDesc pd;
-      pd.name = std::move(name);
-      pd.spirv = std::move(code);
-      pd.numBuffers = TSL_SHADE_BINDINGS;
-      pd.pushConstantBytes = sizeof(abi::TslShadePush);
-      pd.bindingKinds.assign(TSL_SHADE_BINDINGS, vk::BindingKind::Storage);
-      pd.bindingKinds[9] = vk::BindingKind::TexelR32ui;  // params (shading_abi.h)
-      return context.pipeline(pd);
+      return context.pipeline(sl::shadingGroupPipeline(std::move(name), std::move(code)));
     };
     std::future<std::shared_ptr<vk::Pipeline>> prologue;
     if (!prologueSpirv.empty())
