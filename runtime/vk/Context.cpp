@@ -127,6 +127,11 @@ const char* deviceTypeName(VkPhysicalDeviceType t) {
   }
 }
 
+// Every Buffer can be any binding kind, a transfer end and indirect dispatch arguments.
+constexpr VkBufferUsageFlags kBufferUsage =
+    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
+    VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+    VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
 constexpr VkDeviceSize kBlockSize = 64ull << 20;       // standard sub-allocation block
 constexpr size_t kKeptEmptyBytes = size_t(512) << 20;  // empty blocks kept for reuse, at most
 constexpr VkDeviceSize kStagingBytes = 32ull << 20;    // staging chunk for non-mappable memory
@@ -187,7 +192,6 @@ struct Buffer::Impl {
 struct PipelineLayout {
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
-  uint32_t numBuffers = 0;
   std::vector<BindingKind> kinds;  // one per binding
   uint32_t pushRangeBytes = 0;     // multiple of 4
 };
@@ -1048,9 +1052,7 @@ Buffer ContextImpl::createBuffer(size_t bytes, const char* debugName) {
   checkAlive();
   auto info = vkStruct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
   info.size = std::max<size_t>(bytes, 16);  // Vulkan has no empty buffers
-  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-               VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
-               VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+  info.usage = kBufferUsage;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   auto impl = std::make_unique<Buffer::Impl>();
   impl->context = this;
@@ -1117,8 +1119,7 @@ Buffer ContextImpl::importHostMemory(void* host, size_t bytes, const char* debug
   auto info = vkStruct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
   info.pNext = &external;
   info.size = bytes;
-  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-               VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+  info.usage = kBufferUsage;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   auto impl = std::make_unique<Buffer::Impl>();
   impl->context = this;
@@ -1331,7 +1332,6 @@ const PipelineLayout& ContextImpl::layoutFor(const std::vector<BindingKind>& kin
   auto& slot = layouts_[{kinds, pushRange}];
   if (slot) return *slot;
   auto layout = std::make_unique<PipelineLayout>();
-  layout->numBuffers = numBuffers;
   layout->kinds = kinds;
   layout->pushRangeBytes = pushRange;
   std::vector<VkDescriptorSetLayoutBinding> bindings(numBuffers);
@@ -1374,17 +1374,27 @@ std::shared_ptr<Pipeline> ContextImpl::pipeline(const PipelineDesc& desc) {
   if (desc.pushConstantBytes > maxPush)
     throw Error(label + ": " + std::to_string(desc.pushConstantBytes) +
                 " push-constant bytes exceed the limit of " + std::to_string(maxPush));
-  const uint32_t maxBuffers =
-      pushDescriptor_ ? std::min(properties_.limits.maxPerStageDescriptorStorageBuffers, 32u)
-                      : properties_.limits.maxPerStageDescriptorStorageBuffers;
-  if (desc.numBuffers > maxBuffers)
-    throw Error(label + ": " + std::to_string(desc.numBuffers) +
-                " storage buffers exceed the device limit of " + std::to_string(maxBuffers));
   if (!desc.bindingKinds.empty() && desc.bindingKinds.size() != desc.numBuffers)
     throw Error(label + ": " + std::to_string(desc.bindingKinds.size()) + " binding kinds for " +
                 std::to_string(desc.numBuffers) + " bindings");
   std::vector<BindingKind> kinds = desc.bindingKinds;
   kinds.resize(desc.numBuffers, BindingKind::Storage);
+  // Each kind against its own per-stage limit (uniform texel buffers count as sampled images);
+  // a push-descriptor set holds 32 descriptors of any kind.
+  const auto storage = uint32_t(std::count(kinds.begin(), kinds.end(), BindingKind::Storage));
+  const uint32_t texel = desc.numBuffers - storage;
+  const auto& limits = properties_.limits;
+  if (storage > limits.maxPerStageDescriptorStorageBuffers)
+    throw Error(label + ": " + std::to_string(storage) +
+                " storage buffers exceed the device limit of " +
+                std::to_string(limits.maxPerStageDescriptorStorageBuffers));
+  if (texel > limits.maxPerStageDescriptorSampledImages)
+    throw Error(label + ": " + std::to_string(texel) +
+                " texel buffers exceed the device limit of " +
+                std::to_string(limits.maxPerStageDescriptorSampledImages));
+  if (pushDescriptor_ && desc.numBuffers > 32)
+    throw Error(label + ": " + std::to_string(desc.numBuffers) +
+                " bindings exceed the push-descriptor limit of 32");
 
   uint64_t key = spirv::hash64(desc.spirv.data(), desc.spirv.size() * 4);
   const uint32_t shape[2] = {desc.numBuffers, desc.pushConstantBytes};
@@ -1676,9 +1686,9 @@ class CommandListImpl final : public CommandList {
     if (!pipe) throw Error("dispatch: the pipeline does not belong to this context");
     const std::string& name = pipe->name();
     const PipelineLayout& layout = *pipe->layout;
-    if (buffers.size() != layout.numBuffers)
+    if (buffers.size() != layout.kinds.size())
       throw Error("dispatch '" + name + "': " + std::to_string(buffers.size()) +
-                  " buffers given, the pipeline has " + std::to_string(layout.numBuffers));
+                  " buffers given, the pipeline has " + std::to_string(layout.kinds.size()));
     if (pushBytes > pipe->pushConstantBytes || (pushBytes > 0 && !push))
       throw Error("dispatch '" + name + "': " + std::to_string(pushBytes) +
                   " push-constant bytes given, the pipeline declares " +
