@@ -417,13 +417,16 @@ std::vector<uint32_t> linkGroupSpirv(const GroupDesc& group,
                                      std::vector<uint32_t>* prologue) {
   if (prologue) prologue->clear();
   std::vector<Diagnostic> diags;
+  GroupQueries own;
+  if (!queries) queries = &own;
   std::string glsl = link(group, intern, &diags, queries);
   if (glsl.empty()) {
     if (error) *error = "shading group link failed:\n" + formatDiagnostics(diags);
     return {};
   }
-  // The generated main() guards its prologue with these macros (Codegen mainFunction()).
-  const bool split = prologue && glsl.find("#ifndef TSL_NO_PROLOGUE") != std::string::npos;
+  // A group with uniform values has a prologue, which the generated main() guards with
+  // TSL_NO_PROLOGUE / TSL_PROLOGUE_ONLY (Codegen mainFunction()).
+  const bool split = prologue && queries->uniforms.any();
   auto compile = [&](const char* define) -> std::vector<uint32_t> {
     std::string source = glsl;
     if (*define) source.insert(source.find('\n') + 1, define);  // after #version
