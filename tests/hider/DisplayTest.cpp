@@ -112,6 +112,7 @@ TEST_F(DisplayTest, LargeImagesQuantizeEveryPixelAcrossThreads) {
   PixelData dithered = prepare(im, spec);
   PixelData again = prepare(im, spec);
   EXPECT_EQ(dithered.bytes, again.bytes) << "the dither is a function of the pixel";
+  EXPECT_NE(dithered.bytes, plain.bytes) << "the dither is applied";
   for (size_t i = 0; i < dithered.bytes.size(); ++i)
     ASSERT_LE(std::abs(float(dithered.bytes[i]) - 255.0f * im.rgba[i]), 1.0f) << i;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "SyntheticGrids.h"
@@ -658,6 +659,34 @@ TEST_F(GpuTest, HiderCropWindowMatchesTheFullImage) {
     for (int x = 0; x < crop.width; ++x) {
       auto a = rgbaAt(crop, x, y), b = rgbaAt(full, x + 17, y + 9);
       for (int c = 0; c < 4; ++c) ASSERT_NEAR(a[c], b[c], 1e-6) << x << "," << y;
+    }
+}
+
+// A frame large enough that the filter writes the image's colour and depth arrays in place
+// (Context::importHostMemory, arrays of 1 MiB and more) against a crop of it small enough to
+// be downloaded: the same pixels, and the empty ones are written too (+inf depth, no colour).
+TEST_F(GpuTest, HiderFrameWrittenInPlaceMatchesADownloadedCropOfIt) {
+  HiderOptions o = baseOptions(640, 480);
+  o.filter = "gaussian";
+  auto grids =
+      discGrids(300.2, 230.7, 190.0, 24, 16, 16, 3.0f, {0.3f, 0.6f, 0.9f}, TSL_GRID_TWO_SIDED);
+  Image full = hideGrids(ctx(), o, grids);
+  ASSERT_GE(full.z.size() * 4, size_t(1) << 20) << "both arrays are large enough to import";
+  EXPECT_EQ(full.z[0], std::numeric_limits<float>::infinity());
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(full.rgba[c], 0.0f);
+  EXPECT_NEAR(rgbaAt(full, 300, 230)[3], 1.0, 1e-6);
+  o.cropX0 = 250;
+  o.cropX1 = 350;
+  o.cropY0 = 20;  // across the disc's edge: covered, partly covered and empty pixels
+  o.cropY1 = 100;
+  Image crop = hideGrids(ctx(), o, grids);
+  ASSERT_LT(crop.rgba.size() * 4, size_t(1) << 20) << "the crop is downloaded";
+  for (int y = 0; y < crop.height; ++y)
+    for (int x = 0; x < crop.width; ++x) {
+      auto a = rgbaAt(crop, x, y), b = rgbaAt(full, x + 250, y + 20);
+      for (int c = 0; c < 4; ++c) ASSERT_NEAR(a[c], b[c], 1e-6) << x << "," << y;
+      ASSERT_EQ(crop.z[size_t(y) * crop.width + x], full.z[size_t(y + 20) * full.width + x + 250])
+          << x << "," << y;
     }
 }
 
