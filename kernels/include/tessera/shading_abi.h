@@ -92,8 +92,8 @@
 #ifndef TESSERA_SHADING_ABI_H
 #define TESSERA_SHADING_ABI_H
 
-#define TSL_MAX_GRID_POINTS 256u /* one workgroup of 256 invocations shades one grid */
-#define TSL_SHADE_BINDINGS 10u   /* bindings of a shading-group dispatch (above) */
+#define TSL_MAX_GRID_POINTS 256u    /* one workgroup of 256 invocations shades one grid */
+#define TSL_SHADE_BINDINGS 10u      /* bindings of a shading-group dispatch (above) */
 #define TSL_BINDING_PARAMS_TEXEL 9u /* params again, as a uniform texel buffer (R32UI) */
 #define TSL_NONE 0xFFFFFFFFu
 
