@@ -85,9 +85,12 @@ void writeGlobals(Grid g, uint k, float u, float v, vec3 P, vec3 dPdu, vec3 dPdv
 }
 
 // Primitive variables: records of 4 words {destRow, components, interp, data} at pr[prim+18],
-// interp 0 constant, 1 uniform (per face), 2 varying (bilinear over the 4 corner values at
-// indices `vi`), 3 vertex (bilinear too, except for the bicubic family, whose kernel defines
-// DICE_BICUBIC and fills dice_ci/dice_cw with its 16 control indices and basis weights).
+// sorted by interp: 0 constant, 1 uniform (per face), 2 varying (bilinear over the 4 corner
+// values at indices `vi`), 3 vertex (bilinear too, except for the bicubic family, whose kernel
+// defines DICE_BICUBIC and fills dice_ci/dice_cw with its 16 control indices and basis
+// weights). One loop per class (class ends in pr[prim+17] and pr[prim+23], Dicer.h): lavapipe
+// runs every branch of a loop body, so one loop with a branch per class paid every class's
+// loads for every record (more than half of dicing a sphere's Cs and Os).
 // No local arrays on the common path: dynamically indexed arrays become scratch memory on
 // lavapipe, which made dicing several times slower than shading.
 #ifdef DICE_BICUBIC
@@ -95,27 +98,41 @@ uint dice_ci[16];
 float dice_cw[16];
 #endif
 void writePrimvars(Grid g, uint k, float u, float v, uvec4 vi, uint uniformIndex) {
-  uint n = prw(g.prim + 17u), table = prw(g.prim + 18u);
-  vec4 bw = vec4((1.0 - u) * (1.0 - v), u * (1.0 - v), (1.0 - u) * v, u * v);
-  for (uint r = 0u; r < n; ++r) {
-    uint rec = table + r * 4u;
-    uint row = prw(rec), comps = prw(rec + 1u), interp = prw(rec + 2u), data = prw(rec + 3u);
-    for (uint c = 0u; c < comps; ++c) {
-      float x;
-      if (interp == 0u) {
-        x = prf(data + c);
-      } else if (interp == 1u) {
-        x = prf(data + uniformIndex * comps + c);
-#ifdef DICE_BICUBIC
-      } else if (interp == 3u) {
-        x = 0.0;
-        for (uint q = 0u; q < 16u; ++q) x += dice_cw[q] * prf(data + dice_ci[q] * comps + c);
+  uint ends0 = prw(g.prim + 17u), ends1 = prw(g.prim + 23u), table = prw(g.prim + 18u);
+  uint endConstant = ends0 & 0xFFFFu, endUniform = ends0 >> 16;
+  uint endVarying = ends1 & 0xFFFFu, endAll = ends1 >> 16;
+#ifndef DICE_BICUBIC
+  endVarying = endAll;  // vertex primvars are bilinear like varying ones
 #endif
-      } else {
-        x = bw.x * prf(data + vi.x * comps + c) + bw.y * prf(data + vi.y * comps + c) +
-            bw.z * prf(data + vi.z * comps + c) + bw.w * prf(data + vi.w * comps + c);
-      }
+  uint r = 0u;
+  for (; r < endConstant; ++r) {
+    uint rec = table + r * 4u;
+    uint row = prw(rec), comps = prw(rec + 1u), data = prw(rec + 3u);
+    for (uint c = 0u; c < comps; ++c) put(g, row + c, k, prf(data + c));
+  }
+  for (; r < endUniform; ++r) {
+    uint rec = table + r * 4u;
+    uint row = prw(rec), comps = prw(rec + 1u), data = prw(rec + 3u) + uniformIndex * comps;
+    for (uint c = 0u; c < comps; ++c) put(g, row + c, k, prf(data + c));
+  }
+  vec4 bw = vec4((1.0 - u) * (1.0 - v), u * (1.0 - v), (1.0 - u) * v, u * v);
+  for (; r < endVarying; ++r) {
+    uint rec = table + r * 4u;
+    uint row = prw(rec), comps = prw(rec + 1u), data = prw(rec + 3u);
+    for (uint c = 0u; c < comps; ++c)
+      put(g, row + c, k,
+          bw.x * prf(data + vi.x * comps + c) + bw.y * prf(data + vi.y * comps + c) +
+              bw.z * prf(data + vi.z * comps + c) + bw.w * prf(data + vi.w * comps + c));
+  }
+#ifdef DICE_BICUBIC
+  for (; r < endAll; ++r) {
+    uint rec = table + r * 4u;
+    uint row = prw(rec), comps = prw(rec + 1u), data = prw(rec + 3u);
+    for (uint c = 0u; c < comps; ++c) {
+      float x = 0.0;
+      for (uint q = 0u; q < 16u; ++q) x += dice_cw[q] * prf(data + dice_ci[q] * comps + c);
       put(g, row + c, k, x);
     }
   }
+#endif
 }

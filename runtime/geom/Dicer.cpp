@@ -66,7 +66,6 @@ uint32_t packPrimitive(const Primitive& prim, const std::vector<RowBinding>& row
   std::array<float, 16> m = prim.objectToCamera.toFloats();
   for (int i = 0; i < 16; ++i) (*w)[base + i] = bits(m[i]);
   (*w)[base + 16] = uint32_t(prim.quadric);
-  (*w)[base + 17] = uint32_t(rows.size());
   auto pushFloats = [&](const float* f, size_t n) {
     uint32_t at = uint32_t(w->size());
     for (size_t i = 0; i < n; ++i) w->push_back(bits(f[i]));
@@ -110,6 +109,18 @@ uint32_t packPrimitive(const Primitive& prim, const std::vector<RowBinding>& row
       table.push_back({r.row, uint32_t(r.constant.size()), uint32_t(Interp::Constant), at});
     }
   }
+  // Sorted by interpolation class (stable: rows keep their order within a class), with each
+  // class's end (see Dicer.h).
+  std::stable_sort(table.begin(), table.end(),
+                   [](const auto& a, const auto& b) { return a[2] < b[2]; });
+  if (table.size() > 0xFFFF)
+    throw vk::Error("dice: a primitive has more than 65535 primitive variables");
+  auto end = [&](Interp i) {
+    return uint32_t(std::count_if(table.begin(), table.end(),
+                                  [&](const auto& t) { return t[2] <= uint32_t(i); }));
+  };
+  (*w)[base + 17] = end(Interp::Constant) | end(Interp::Uniform) << 16;
+  (*w)[base + 23] = end(Interp::Varying) | uint32_t(table.size()) << 16;
   (*w)[base + 18] = uint32_t(w->size());
   for (const auto& t : table) w->insert(w->end(), t.begin(), t.end());
   return base;

@@ -8,9 +8,14 @@
 // Dice grid (16 words): nu, nv, dataBase (float offset of the point block), prim (word offset
 // of the primitive record), face, flags (bit 0: flip Ng), u0, u1, v0, v1 (float bits), pad.
 // Primitive record (words): 0-15 object -> camera (row-vector row-major = GLSL column-major),
-// 16 quadric type, 17 number of primvar records, 18 primvar table offset, 19 P data offset
-// (quadric parameters, or camera-space control vertices xyz), 20 faces offset, 21 words per
-// face, 22 basis offset (bicubic: u then v matrix, 16 floats each), 23 unused.
+// 16 quadric type, 17 primvar records: end of the constant ones (low 16 bits) and of the
+// uniform ones (high 16 bits), 18 primvar table offset, 19 P data offset (quadric parameters,
+// or camera-space control vertices xyz), 20 faces offset, 21 words per face, 22 basis offset
+// (bicubic: u then v matrix, 16 floats each), 23 end of the varying records (low 16 bits) and
+// of all records, the vertex ones last (high 16 bits). The table is sorted by interpolation
+// class, so the kernel runs one loop per class: lavapipe executes every branch of a loop body
+// whether a lane takes it or not, and the loads of the three classes' branches made a single
+// loop over the records most of the dicing time.
 // Primvar record: destination row, components, interpolation (Interp), data offset.
 #pragma once
 
