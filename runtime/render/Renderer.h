@@ -26,7 +26,11 @@ struct RenderOptions {
   std::vector<std::string> shaderDirs;          // searched before the standard library (-I)
   std::vector<std::string> standardShaderDirs;  // empty: defaultStandardShaderDirs()
   uint32_t maxBatchGrids = 4096;
-  size_t maxBatchPointBytes = size_t(96) << 20;  // point blocks per batch (<= binding range)
+  // Point blocks per batch (<= binding range). Later batches and the hider's sample bands reuse
+  // this memory, so it is most of what a frame touches for the first time: 48 MiB cut 1080p's
+  // kernel time (page zeroing) from 0.23-0.33 to 0.15 s against 96; below 32 MiB the smaller
+  // sample bands cost more than the pages saved.
+  size_t maxBatchPointBytes = size_t(48) << 20;
   // Shader printf() output, a batch at a time, in order per grid and point (null: stdout);
   // printfWords: capacity of the messages buffer (records beyond it are lost, with a warning).
   std::function<void(const std::string&)> printfOutput;
