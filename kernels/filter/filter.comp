@@ -4,8 +4,12 @@
 // (|dx| <= xwidth/2, |dy| <= ywidth/2 from the pixel centre), normalised by the sum of the
 // weights; premultiplied RGBA. Depth is the nearest sample inside the pixel itself
 // (a "min" depth filter: filtering depth across an edge would invent depths).
+// A sample's colour (hide/common.glsl, HIDE_KEY_OWN_COLOUR): COLOUR_SOURCE 0, its own
+// (sampleColor, zero where nothing was hit: frames without "constant" opaque micropolygons);
+// 1, its winner's constant colour by the key's name (mpColour: frames whose opaque
+// micropolygons are all "constant", without layered pixels); 2, either, as the key says.
 // Defines from the host: FILTER (0 box, 1 triangle, 2 catmull-rom, 3 gaussian, 4 sinc,
-// 5 disk, 6 mitchell), XS and YS (PixelSamples).
+// 5 disk, 6 mitchell), XS and YS (PixelSamples), COLOUR_SOURCE.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "hide/common.glsl"
 
@@ -18,6 +22,22 @@ layout(binding = 1) uniform usamplerBuffer keys;
 layout(std430, binding = 2) writeonly buffer OutColor { vec4 outColor[]; };
 layout(std430, binding = 3) writeonly buffer OutDepth { float outDepth[]; };
 layout(binding = 4) uniform usamplerBuffer pixelFlags;  // resolve.comp
+layout(binding = 5) uniform samplerBuffer mpColour;     // RGBA32F (setup.comp)
+
+vec4 sampleColourAt(uint at) {
+#if COLOUR_SOURCE == 0
+  return texelFetch(sampleColor, int(at));
+#else
+  uint low = texelFetch(keys, int(at)).x;
+  uint name = (low & ~HIDE_KEY_OWN_COLOUR) >> 1;
+  bool hit = low != HIDE_KEY_EMPTY;
+  vec4 byName = texelFetch(mpColour, int(hit ? name : 0u));
+#if COLOUR_SOURCE == 2
+  if ((low & HIDE_KEY_OWN_COLOUR) != 0u) byName = texelFetch(sampleColor, int(at));
+#endif
+  return hit ? byName : vec4(0.0);
+#endif
+}
 
 layout(push_constant) uniform Push {
   int rx0, ry0;       // sampling region origin (pixels, full image)
@@ -142,7 +162,7 @@ void main() {
               anyY = anyY || inY[i];
             }
             if (!(anyX && anyY)) continue;
-            vec4 c = texelFetch(sampleColor, int(base + s));
+            vec4 c = sampleColourAt(base + s);
             for (uint k = 0u; k < BN; ++k) {
               vec2 dk = d - vec2(k % BX, k / BX);
               if (inX[k % BX] && inY[k / BX]) {

@@ -69,6 +69,13 @@ vec2 hideSamplePosition(int px, int py, uint s, uint xs, uint ys, uint seed, boo
 // The depth key orders like the float (negative depths included: orthographic cameras may
 // clip behind z = 0); -0 becomes +0 so that equal depths compare equal.
 #define HIDE_KEY_EMPTY 0xFFFFFFFFu
+// The key's low word also says where the sample's colour is: with HIDE_KEY_OWN_COLOUR set, in
+// the band's sampleColor array (a smooth-shaded winner: raster.comp's first hit or
+// resolve.comp; a layered result of sample.comp, whose low word is just this bit); without it,
+// the winner is shaded "constant" and its colour is mpColour[name] (setup.comp). Names stay
+// below 2^30 (the pool's size is bounded by the binding range), so the bit is free. A low word
+// of all ones: no hit.
+#define HIDE_KEY_OWN_COLOUR 0x80000000u
 uint hideDepthKey(float z) {
   uint b = floatBitsToUint(z);
   if ((b & 0x7FFFFFFFu) == 0u) b = 0u;

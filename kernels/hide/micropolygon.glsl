@@ -19,6 +19,7 @@ struct Micropolygon {
   // division (llvmpipe runs both triangles' code on every lane; divisions dominated it).
   float invA, invB;
   bool tieA0, tieA1, tieA2, tieB0, tieB1, tieB2;
+  bool constantShading;  // TSL_GRID_CONSTANT_SHADING: hideShade gives the corners' mean
 };
 
 void hideSetupEdge(vec2 a, vec2 b, out vec2 o, out vec2 d, out float sg) {
@@ -69,6 +70,7 @@ Micropolygon hideLoadMicropolygon(uint v00) {
   m.tieB0 = hideTie(p00, p11, m.orientB);
   m.tieB1 = hideTie(p11, p01, m.orientB);
   m.tieB2 = hideTie(p01, p00, m.orientB);
+  m.constantShading = (info.z & TSL_GRID_CONSTANT_SHADING) != 0u;
   return m;
 }
 
@@ -94,11 +96,22 @@ bool hideCover(Micropolygon m, vec2 p, out vec4 w) {
   return hideCoverTriangle(m, p, w, triangle);
 }
 
+// Ci of the micropolygon with corner v00 (grid width nu) at corner weights w (v00, v10, v01,
+// v11); setup.comp's mpColour is this at the constant weights 1/4.
+vec3 hideCornerColour(uint v00, uint nu, vec4 w) {
+  uint v10 = v00 + 1u, v01 = v00 + nu, v11 = v01 + 1u;
+  vec4 b00 = hideVerts1(v00), b10 = hideVerts1(v10), b01 = hideVerts1(v01), b11 = hideVerts1(v11);
+  return w.x * vec3(hideVerts0(v00).w, b00.xy) + w.y * vec3(hideVerts0(v10).w, b10.xy) +
+         w.z * vec3(hideVerts0(v01).w, b01.xy) + w.w * vec3(hideVerts0(v11).w, b11.xy);
+}
+
+// Ci and Oi of micropolygon m at corner weights w: interpolated ("smooth"), or the mean of the
+// four corners for a "constant" one.
 void hideShade(Micropolygon m, vec4 w, out vec3 c, out vec3 op) {
+  if (m.constantShading) w = vec4(0.25);
   uint v00 = m.v00, v10 = v00 + 1u, v01 = v00 + m.nu, v11 = v01 + 1u;
   vec4 b00 = hideVerts1(v00), b10 = hideVerts1(v10), b01 = hideVerts1(v01), b11 = hideVerts1(v11);
-  c = w.x * vec3(hideVerts0(v00).w, b00.xy) + w.y * vec3(hideVerts0(v10).w, b10.xy) +
-      w.z * vec3(hideVerts0(v01).w, b01.xy) + w.w * vec3(hideVerts0(v11).w, b11.xy);
+  c = hideCornerColour(v00, m.nu, w);
   op = w.x * vec3(b00.zw, hideVerts2(v00)) + w.y * vec3(b10.zw, hideVerts2(v10)) +
        w.z * vec3(b01.zw, hideVerts2(v01)) + w.w * vec3(b11.zw, hideVerts2(v11));
 }

@@ -13,7 +13,11 @@
 // samples' colours from the final keys. A later hit that loses changes nothing. So with no overdraw
 // (closed opaque surfaces after culling) no sample is visited twice. No per-pixel candidate lists: the
 // cost is one set-up per micropolygon plus a few edge tests per covered stratum.
-// Defines from the host: XS, YS (PixelSamples), SPP = XS * YS.
+// SMOOTH_RASTER 0 (no smooth-shaded opaque micropolygon in the frame): the loop only keeps
+// the nearest key and flags the pixel; colours come by the key's name (mpColour, setup.comp),
+// so nothing is contested. SMOOTH_RASTER 1: as above for "constant" micropolygons, and smooth
+// ones set HIDE_KEY_OWN_COLOUR in their keys and store their colour on a first hit.
+// Defines from the host: XS, YS (PixelSamples), SPP = XS * YS, SMOOTH_RASTER.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -81,6 +85,11 @@ void main() {
     vec3 c00 = vec3(a00.w, b00.xy), c10 = vec3(a10.w, b10.xy);
     vec3 c01 = vec3(a01.w, b01.xy), c11 = vec3(a11.w, b11.xy);
     bool jitter = pc.jitter != 0u;
+#if SMOOTH_RASTER
+    uint own = m.constantShading ? 0u : HIDE_KEY_OWN_COLOUR;
+#else
+    const uint own = 0u;  // (the host picks this variant when no opaque grid is smooth)
+#endif
     ivec2 gx = strataRange(lo.x, hi.x, pc.rx0, x0, x1, XS);
     ivec2 gy = strataRange(lo.y, hi.y, pc.ry0, y0, y1, YS);
     // One flat loop over the strata of the bound: lanes of a SIMD group then run
@@ -105,15 +114,20 @@ void main() {
       if (!(z >= pc.nearClip && z <= pc.farClip)) continue;
       ++hits;
       uint pixInBand = (y - pc.row0) * pc.rw + x;
-      uint64_t mine = (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle);
+      uint64_t mine = (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle | own);
       uint64_t previous = atomicMin(keys[pixInBand * SPP + s], mine);
+#if SMOOTH_RASTER
       if (previous == ~uint64_t(0)) {
-        sampleColor[pixInBand * SPP + s] =
-            vec4(wts.x * c00 + wts.y * c10 + wts.z * c01 + wts.w * c11, 1.0);
+        if (own != 0u)
+          sampleColor[pixInBand * SPP + s] =
+              vec4(wts.x * c00 + wts.y * c10 + wts.z * c01 + wts.w * c11, 1.0);
         pixelFlags[y * pc.rw + x] = 1u;
       } else if (mine < previous) {
         atomicOr(contested[pixInBand * MASK_WORDS + s / 32u], 1u << (s % 32u));
       }
+#else
+      if (previous == ~uint64_t(0)) pixelFlags[y * pc.rw + x] = 1u;
+#endif
     }
   }
   // No barrier (llvmpipe runs a workgroup's barriers as coroutine switches): one atomic per

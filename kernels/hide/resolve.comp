@@ -4,7 +4,8 @@
 // sample of a listed 32-sample word, those without their contested bit return at once:
 // decodes the sample's final winner (depth key:
 // micropolygon and triangle) and interpolates Ci over that triangle at the sample (Gouraud):
-// premultiplied RGBA with alpha 1, or 0 where nothing opaque was hit. Dispatched indirectly
+// premultiplied RGBA with alpha 1, or 0 where nothing opaque was hit; winners shaded "constant"
+// need nothing (the filter fetches their colour by name). Dispatched indirectly
 // (resolve_args.comp); invocations loop when the list is longer than one dispatch.
 // Defines from the host: XS, YS (PixelSamples), SPP = XS * YS, MASK_WORDS = ceil(SPP / 32),
 // WORD_SAMPLES = min(SPP, 32).
@@ -31,10 +32,13 @@ void resolveSample(uint item) {
   uint pixInBand = word / MASK_WORDS, s = (word % MASK_WORDS) * 32u + bit;
   uint gid = pixInBand * SPP + s;
   uint64_t key = keys[gid];
+  // A "constant" winner's colour is fetched by its name (HIDE_KEY_OWN_COLOUR clear): nothing
+  // to write.
+  if (uint(key) != HIDE_KEY_EMPTY && (uint(key) & HIDE_KEY_OWN_COLOUR) == 0u) return;
   vec4 colour = vec4(0.0);
   if (uint(key >> 32) != HIDE_KEY_EMPTY) {
     // The winner's triangle (a, b, c) is known: barycentric weights of its corners.
-    uint id = uint(key) >> 1;
+    uint id = (uint(key) & ~HIDE_KEY_OWN_COLOUR) >> 1;
     bool triangleB = (uint(key) & 1u) != 0u;
     uint nu = hideGridInfo(id >> 8).x;
     uint va = id, vb = triangleB ? id + nu + 1u : id + 1u, vc = triangleB ? id + nu : id + nu + 1u;

@@ -13,7 +13,8 @@
 //     accumulated opacity reaches OPAQUE. So the result is exact and does not depend on the
 //     (unordered) candidate lists; the layer array only bounds per-sample memory.
 // Writes premultiplied RGBA and the sample's depth (the nearest layer whose own opacity
-// reaches zThreshold in every channel) as the high word of its key.
+// reaches zThreshold in every channel) as the high word of its key, HIDE_KEY_OWN_COLOUR as the
+// low word. "Constant" micropolygons composite with the mean of their corners (hideShade).
 // Defines from the host: MAX_LAYERS.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "hide/common.glsl"
@@ -26,6 +27,8 @@ layout(std430, binding = 6) buffer SampleColor { vec4 sampleColor[]; };
 layout(std430, binding = 7) buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 8) buffer Stats { uint stats[]; };
 layout(std430, binding = 9) writeonly buffer PixelFlags { uint pixelFlags[]; };  // for the filter
+// The constant colours of "constant" micropolygons (setup.comp), for the raster's winner.
+layout(binding = 10) uniform samplerBuffer mpColour;  // RGBA32F
 
 #include "hide/micropolygon.glsl"
 
@@ -86,8 +89,10 @@ void main() {
     uint64_t key = keys[gid];
     uint zKeyO = uint(key >> 32);
     float zO = hideDepthFromKey(zKeyO);
-    uint idO = zKeyO == HIDE_KEY_EMPTY ? HIDE_INVALID : uint(key) >> 1;
-    vec3 cO = sampleColor[gid].rgb;
+    uint idO = zKeyO == HIDE_KEY_EMPTY ? HIDE_INVALID : (uint(key) & ~HIDE_KEY_OWN_COLOUR) >> 1;
+    vec3 cO = (uint(key) & HIDE_KEY_OWN_COLOUR) != 0u
+                  ? sampleColor[gid].rgb
+                  : texelFetch(mpColour, int(idO == HIDE_INVALID ? 0u : idO)).rgb;
     int nl = 0;
     bool overflow = false;  // transparent hits beyond the kept layers exist
     for (uint e = e0; e < e1; ++e) {
@@ -196,7 +201,9 @@ void main() {
       if (zOut == INF) zOut = zO;
     }
     sampleColor[gid] = vec4(C, (O.r + O.g + O.b) * (1.0 / 3.0));
-    keys[gid] = uint64_t(zOut == INF ? HIDE_KEY_EMPTY : hideDepthKey(zOut)) << 32;
+    // The colour is the sample's own now (HIDE_KEY_OWN_COLOUR), whatever its depth.
+    keys[gid] = uint64_t(zOut == INF ? HIDE_KEY_EMPTY : hideDepthKey(zOut)) << 32 |
+                uint64_t(HIDE_KEY_OWN_COLOUR);
   }
   if (hits != 0u) atomicAdd(sharedHits, hits);
   barrier();

@@ -4,7 +4,9 @@
 // micropolygons are rasterised straight from their rectangles (raster.comp); transparent
 // ones (some corner Oi < OPAQUE, or every one with pc.allLayered) are counted in every pixel
 // of their rectangle, for the per-pixel candidate lists of the layered compositor (prefix
-// sum, then scatter.comp). One invocation per micropolygon slot.
+// sum, then scatter.comp). Records the constant colour of each kept micropolygon (mpColour)
+// and counts the smooth opaque ones (stats[5]: the host then picks the raster and filter
+// variants). One invocation per micropolygon slot.
 #include "include/tessera/shading_abi.h"
 #include "hide/common.glsl"
 
@@ -15,6 +17,11 @@ layout(std430, binding = 5) buffer Counts { uint counts[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
 // Region rows [x, y] the slot's opaque micropolygons reach (x > y: none), for band_bin.comp.
 layout(std430, binding = 7) writeonly buffer SlotRows { uvec2 slotRows[]; };
+// Per micropolygon (indexed like rects): the colour of a "constant" one, the mean of its
+// corners' Ci with alpha 1, which the filter and the compositor fetch by the sample key's name.
+layout(std430, binding = 8) writeonly buffer MpColour { vec4 mpColour[]; };
+
+#include "hide/micropolygon.glsl"
 
 layout(push_constant) uniform Push {
   int rx0, ry0, rw, rh;  // sampling region in pixels (crop window plus the filter margin)
@@ -22,7 +29,7 @@ layout(push_constant) uniform Push {
   uint numSlots, allLayered;
 } pc;
 
-shared uint sharedVisible, sharedTransparent, sharedRow0, sharedRow1;
+shared uint sharedVisible, sharedTransparent, sharedSmooth, sharedRow0, sharedRow1;
 
 bool opaque(uint v) {
   return all(greaterThanEqual(vec3(hideVerts1(v).zw, hideVerts2(v)), vec3(HIDE_OPAQUE)));
@@ -37,6 +44,7 @@ void main() {
   if (k == 0u) {
     sharedVisible = 0u;
     sharedTransparent = 0u;
+    sharedSmooth = 0u;
     sharedRow0 = HIDE_INVALID;
     sharedRow1 = 0u;
   }
@@ -70,12 +78,14 @@ void main() {
       if (transparent)
         for (uint y = l.y; y <= h.y; ++y)
           for (uint x = l.x; x <= h.x; ++x) atomicAdd(counts[y * uint(pc.rw) + x], 1u);
+      mpColour[v00] = vec4(hideCornerColour(v00, nu, vec4(0.25)), 1.0);
       atomicAdd(sharedVisible, 1u);
       if (transparent) {
         atomicAdd(sharedTransparent, 1u);
       } else {
         atomicMin(sharedRow0, l.y);
         atomicMax(sharedRow1, h.y);
+        if ((info.z & TSL_GRID_CONSTANT_SHADING) == 0u) atomicAdd(sharedSmooth, 1u);
       }
     }
   }
@@ -85,6 +95,7 @@ void main() {
     atomicAdd(stats[0], info.w);
     atomicAdd(stats[1], sharedVisible);
     atomicAdd(stats[4], sharedTransparent);
+    atomicAdd(stats[5], sharedSmooth);
     slotRows[slot] = uvec2(sharedRow0, sharedRow1);
   }
 }

@@ -21,8 +21,10 @@ constexpr uint32_t kPoolVerts = TSL_MAX_GRID_POINTS;  // vertex slots per pooled
 // Bytes per vertex in each of the three pool buffers (kernels/hide/common.glsl).
 constexpr size_t kVertexBytes[3] = {16, 16, 4};
 // Per sample of a band: the 64-bit opaque depth key (raster.comp; its high word is the
-// sample's output depth after sample.comp) + vec4 colour.
-constexpr size_t kSampleBytes = 24;
+// sample's output depth after sample.comp), and a vec4 colour unless every colour of the frame
+// comes by name (kColourByName).
+// Variants of the filter's colour source (filter.comp COLOUR_SOURCE).
+enum ColourSource : uint32_t { kOwnColour = 0, kColourByName = 1, kColourMixed = 2 };
 
 struct ProjectPush {
   float rows[16];
@@ -108,7 +110,7 @@ class HiderImpl final : public Hider {
         kernel(ctx_, "hide/project.comp", "", 6, sizeof(ProjectPush),
                {vk::BindingKind::Storage, vk::BindingKind::TexelR32f, vk::BindingKind::Storage,
                 vk::BindingKind::Storage, vk::BindingKind::Storage, vk::BindingKind::Storage});
-    setup_ = kernel(ctx_, "hide/setup.comp", "", 8, sizeof(SetupPush), poolKinds(8));
+    setup_ = kernel(ctx_, "hide/setup.comp", "", 9, sizeof(SetupPush), poolKinds(9));
     bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
     bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
     const int spp = opt_.xsamples * opt_.ysamples;
@@ -130,24 +132,17 @@ class HiderImpl final : public Hider {
                                                  "shaderBufferInt64Atomics)"
                                                : "subgroup arithmetic in compute shaders") +
                       ", which the hider needs");
-    std::vector<vk::BindingKind> rasterKinds = poolKinds(12);
-    rasterKinds[4] = vk::BindingKind::TexelRg32ui;     // rects
-    rasterKinds[10] = vk::BindingKind::TexelR32ui;     // band slots
-    rasterKinds[11] = vk::BindingKind::TexelRgba32ui;  // band info
-    raster_ = kernel(ctx_, "hide/raster.comp", strata, 12, sizeof(RasterPush), rasterKinds);
-    contestList_ = kernel(ctx_, "hide/contest_list.comp", "", 2, sizeof(ScanPush),
-                          {vk::BindingKind::TexelR32ui, vk::BindingKind::Storage});
-    resolve_ = kernel(ctx_, "hide/resolve.comp", strata, 8, sizeof(ResolvePush), poolKinds(8));
-    resolveArgs_ = kernel(ctx_, "hide/resolve_args.comp", "", 1, sizeof(ScanPush));
-    filter_ = kernel(
-        ctx_, "filter/filter.comp",
-        "#define FILTER " + std::to_string(filterId_) + "\n#define XS " +
-            std::to_string(opt_.xsamples) + "u\n#define YS " + std::to_string(opt_.ysamples) +
-            "u\n#define BLOCK_X " + std::to_string(kFilterBlockX) + "u\n#define BLOCK_Y " +
-            std::to_string(kFilterBlockY) + "u\n",
-        5, sizeof(FilterPush),
-        {vk::BindingKind::TexelRgba32f, vk::BindingKind::TexelRg32ui, vk::BindingKind::Storage,
-         vk::BindingKind::Storage, vk::BindingKind::TexelR32ui});
+    strataDefines_ = strata;
+    filterDefines_ = "#define FILTER " + std::to_string(filterId_) + "\n#define XS " +
+                     std::to_string(opt_.xsamples) + "u\n#define YS " +
+                     std::to_string(opt_.ysamples) + "u\n#define BLOCK_X " +
+                     std::to_string(kFilterBlockX) + "u\n#define BLOCK_Y " +
+                     std::to_string(kFilterBlockY) + "u\n";
+    // Built here: the variants of frames whose opaque micropolygons are all shaded "constant"
+    // (the RISpec default). The smooth raster, its contest passes and the other filters are
+    // built the first time a frame needs them.
+    rasterKernel(false);
+    filterKernel(kColourByName);
     maxBinding_ = ctx_.maxStorageBufferRange();
     maxSlots_ = uint32_t(std::min<size_t>(maxBinding_ / (kPoolVerts * kVertexBytes[0]),
                                           maxBinding_ / (kPoolVerts * 8)));
@@ -211,6 +206,7 @@ class HiderImpl final : public Hider {
 
     // ---- pass 1: set up micropolygons, count them per pixel, prefix sum ----
     vk::Buffer rects = ctx_.createBuffer(numIds * 8, "hider.rects");
+    vk::Buffer mpColour = ctx_.createBuffer(numIds * 16, "hider.mpColour");
     vk::Buffer offsets = ctx_.createBuffer((regionPixels + 1) * 4, "hider.offsets");
     vk::Buffer statsBuf = ctx_.createBuffer(kStatsBytes, "hider.stats");
     vk::Buffer rowOffsets = ctx_.createBuffer((size_t(rh) + 1) * 4, "hider.rowOffsets");
@@ -232,8 +228,8 @@ class HiderImpl final : public Hider {
                    opt_.camera.farClip,
                    slots_,
                    opt_.opaqueRaster ? 0u : 1u};
-      vk::BufferRange sb[] = {verts_[0], verts_[1], verts_[2], gridInfo_,
-                              rects,     offsets,   statsBuf,  slotRows};
+      vk::BufferRange sb[] = {verts_[0], verts_[1], verts_[2], gridInfo_, rects,
+                              offsets,   statsBuf,  slotRows,  mpColour};
       dispatch2D(*cmd, *setup_, sb, &sp, sizeof(sp), numSlots);
       cmd->endPass();
       ctx_.submit(*cmd);
@@ -241,6 +237,10 @@ class HiderImpl final : public Hider {
     uint32_t counters[kStatsBytes / 4];
     ctx_.download(statsBuf, counters, kStatsBytes);
     const bool anyTransparent = counters[4] != 0;
+    // Opaque micropolygons by shading interpolation: the smooth ones need the raster's colour
+    // stores and contest passes; colours of "constant" ones are fetched by name.
+    const uint32_t smoothOpaque = counters[5];
+    const uint32_t constantOpaque = counters[1] - counters[4] - counters[5];
     // Only transparent micropolygons are counted per pixel: without them the offsets stay
     // zero (the scan of zeros) and the scan is skipped.
     std::vector<uint32_t> rowStart(size_t(rh) + 1, 0u);
@@ -259,8 +259,19 @@ class HiderImpl final : public Hider {
     stats_.micropolygons += counters[0];
     stats_.visibleMicropolygons += counters[1];
 
+    // Only transparent micropolygons have candidate lists.
+    const uint64_t allEntries = rowStart[rh];
+    const bool lists = anyTransparent && allEntries > 0;
+    const bool smoothRaster = smoothOpaque != 0;
+    const ColourSource colourSource = constantOpaque == 0       ? kOwnColour
+                                      : !smoothRaster && !lists ? kColourByName
+                                                                : kColourMixed;
+    // Frames whose colours all come by name keep no per-sample colours: 8 bytes a sample.
+    const uint64_t colourBytes = colourSource == kColourByName ? 0 : 16;
+    const uint64_t sampleBytes = 8 + colourBytes, bindingBytes = std::max<uint64_t>(8, colourBytes);
+
     // ---- bands of output rows: sample rows = output rows + the filter margin ----
-    const uint64_t rowSampleBytes = uint64_t(rw) * spp * kSampleBytes;
+    const uint64_t rowSampleBytes = uint64_t(rw) * spp * sampleBytes;
     // Sample buffers live in memory already touched when it is there (the frame's point
     // batches were released before resolve()): smaller bands cost a little more raster set-up,
     // fresh pages cost the kernel's zeroing, 1-3 ms per MiB on the CI machines. Not below 8
@@ -269,7 +280,7 @@ class HiderImpl final : public Hider {
     const uint64_t sampleBudget = std::min<uint64_t>(
         {std::max<size_t>(opt_.sampleMemoryBytes, 1 << 20),
          std::max<uint64_t>(reusable, std::min<size_t>(opt_.sampleMemoryBytes, 8 << 20)),
-         maxBinding_ / kSampleBytes * 16});
+         maxBinding_ / bindingBytes * sampleBytes});
     const uint64_t maxEntries = maxBinding_ / 4;
     struct Band {
       uint32_t out0, out1;  // output rows (crop coordinates)
@@ -282,11 +293,11 @@ class HiderImpl final : public Hider {
         uint64_t sampleRows = uint64_t(end - y) + 2 * my_;
         uint64_t entries = uint64_t(rowStart[end + 2 * my_]) - rowStart[y];
         return sampleRows * rowSampleBytes <= sampleBudget && entries <= maxEntries &&
-               sampleRows * rw * spp * 16 <= maxBinding_;
+               sampleRows * rw * spp * bindingBytes <= maxBinding_;
       };
       if (!fits(y1)) {
         uint64_t entries = uint64_t(rowStart[y1 + 2 * my_]) - rowStart[y];
-        if (entries > maxEntries || (1 + 2 * uint64_t(my_)) * rw * spp * 16 > maxBinding_)
+        if (entries > maxEntries || (1 + 2 * uint64_t(my_)) * rw * spp * bindingBytes > maxBinding_)
           throw vk::Error(
               "hider: too many micropolygons or samples in one row of pixels for "
               "this device (reduce PixelSamples or ShadingRate density)");
@@ -307,13 +318,13 @@ class HiderImpl final : public Hider {
     // The candidate lists of the whole region are scattered at once when they fit the sample
     // budget: the scatter pass walks every micropolygon, so doing it per band cost bands x
     // micropolygons (106 ms of 1080p's hiding with 11 bands; 537 ms with 8 MiB bands).
-    const uint64_t allEntries = rowStart[rh];
     const bool scatterOnce =
         opt_.scatterOnce && allEntries <= maxEntries && allEntries * 4 <= sampleBudget;
     vk::Buffer fillBuf = ctx_.createBuffer(regionPixels * 4, "hider.fill");
     vk::Buffer entries = ctx_.createBuffer(
         std::max<uint64_t>(1, scatterOnce ? allEntries : maxBandEntries) * 4, "hider.entries");
-    vk::Buffer sampleColor = ctx_.createBuffer(maxBandSamples * 16, "hider.sampleColor");
+    vk::Buffer sampleColor = ctx_.createBuffer(std::max<uint64_t>(maxBandSamples * colourBytes, 16),
+                                               "hider.sampleColor");
     vk::Buffer sampleKeys = ctx_.createBuffer(maxBandSamples * 8, "hider.sampleKeys");
     vk::Buffer pixelFlags = ctx_.createBuffer(regionPixels * 4, "hider.pixelFlags");
     const uint64_t maxBandPixels = maxBandSamples / spp;
@@ -338,8 +349,8 @@ class HiderImpl final : public Hider {
       cmd->endPass();
       cmd->barrier();
     };
-    // Only transparent micropolygons have candidate lists.
-    const bool lists = anyTransparent && allEntries > 0;
+    const vk::Pipeline& raster = rasterKernel(smoothRaster);
+    const vk::Pipeline& filter = filterKernel(colourSource);
     if (lists && scatterOnce) scatter(0, rh, 0);
     // Per band, the grids whose opaque micropolygons reach it, so the raster pass of a band
     // runs only on those (lists of numBands x numSlots entries, where they fit).
@@ -379,10 +390,13 @@ class HiderImpl final : public Hider {
       stats_.samples += bandPixels * spp;
       cmd->beginPass("hide.clear");
       cmd->fill(sampleKeys, 0, bandPixels * spp * 8, 0xFFFFFFFFu);
-      cmd->fill(sampleColor, 0, bandPixels * spp * 16, 0);
+      // Colours are read where a key says they were written, except by the own-colour filter.
+      if (colourSource == kOwnColour) cmd->fill(sampleColor, 0, bandPixels * spp * 16, 0);
       cmd->fill(pixelFlags, size_t(row0) * rw * 4, bandPixels * 4, 0);
-      cmd->fill(contested, 0, bandPixels * maskWords * 4, 0);
-      cmd->fill(contestList, 0, 16, 0);
+      if (smoothRaster) {
+        cmd->fill(contested, 0, bandPixels * maskWords * 4, 0);
+        cmd->fill(contestList, 0, 16, 0);
+      }
       cmd->endPass();
       cmd->barrier();
       cmd->beginPass("hide.raster");
@@ -404,30 +418,31 @@ class HiderImpl final : public Hider {
                                rects,      sampleKeys, statsBuf,       sampleColor,
                                pixelFlags, contested,  bandSlotsOrAny, bandInfoOrAny};
       if (binned)
-        cmd->dispatchIndirect(*raster_, rsb, &rsp, sizeof(rsp), bandInfo,
-                              size_t(bandIndex) * 16 + 4);
+        cmd->dispatchIndirect(raster, rsb, &rsp, sizeof(rsp), bandInfo, size_t(bandIndex) * 16 + 4);
       else
-        dispatch2D(*cmd, *raster_, rsb, &rsp, sizeof(rsp), slots_);
+        dispatch2D(*cmd, raster, rsb, &rsp, sizeof(rsp), slots_);
       ++bandIndex;
       cmd->endPass();
       cmd->barrier();
-      // Pixels where opaque micropolygons overlap get their colours from the final keys.
-      cmd->beginPass("hide.resolve");
-      ScanPush lp{uint32_t(bandPixels * maskWords), {0, 0, 0}};
-      vk::BufferRange lb[] = {contested, contestList};
-      dispatch2D(*cmd, *contestList_, lb, &lp, sizeof(lp), ceilDiv(bandPixels * maskWords, 64));
-      cmd->barrier();
-      ScanPush ap{std::min(spp, 32u), {0, 0, 0}};
-      vk::BufferRange ab[] = {contestList};
-      cmd->dispatch(*resolveArgs_, ab, &ap, sizeof(ap), 1);
-      cmd->barrier();
-      ResolvePush rvp{regionX0_, regionY0_, rw, row0, row1 - row0, opt_.seed, opt_.jitter ? 1u : 0u,
-                      0};
-      vk::BufferRange rvb[] = {verts_[0],   verts_[1],  verts_[2],   gridInfo_,
-                               contestList, sampleKeys, sampleColor, contested};
-      cmd->dispatchIndirect(*resolve_, rvb, &rvp, sizeof(rvp), contestList, 4);
-      cmd->endPass();
-      cmd->barrier();
+      // Samples where smooth opaque micropolygons overlap get their colours from the final keys.
+      if (smoothRaster) {
+        cmd->beginPass("hide.resolve");
+        ScanPush lp{uint32_t(bandPixels * maskWords), {0, 0, 0}};
+        vk::BufferRange lb[] = {contested, contestList};
+        dispatch2D(*cmd, *contestList_, lb, &lp, sizeof(lp), ceilDiv(bandPixels * maskWords, 64));
+        cmd->barrier();
+        ScanPush ap{std::min(spp, 32u), {0, 0, 0}};
+        vk::BufferRange ab[] = {contestList};
+        cmd->dispatch(*resolveArgs_, ab, &ap, sizeof(ap), 1);
+        cmd->barrier();
+        ResolvePush rvp{
+            regionX0_, regionY0_, rw, row0, row1 - row0, opt_.seed, opt_.jitter ? 1u : 0u, 0};
+        vk::BufferRange rvb[] = {verts_[0],   verts_[1],  verts_[2],   gridInfo_,
+                                 contestList, sampleKeys, sampleColor, contested};
+        cmd->dispatchIndirect(*resolve_, rvb, &rvp, sizeof(rvp), contestList, 4);
+        cmd->endPass();
+        cmd->barrier();
+      }
       if (lists) {
         cmd->beginPass("hide.sample");
         SamplePush smp{regionX0_,
@@ -444,8 +459,8 @@ class HiderImpl final : public Hider {
                        opt_.zThreshold,
                        opt_.jitter ? 1u : 0u,
                        0u};
-        vk::BufferRange smb[] = {verts_[0], verts_[1],   verts_[2],  gridInfo_, offsets,
-                                 entries,   sampleColor, sampleKeys, statsBuf,  pixelFlags};
+        vk::BufferRange smb[] = {verts_[0],   verts_[1],  verts_[2], gridInfo_,  offsets, entries,
+                                 sampleColor, sampleKeys, statsBuf,  pixelFlags, mpColour};
         dispatch2D(*cmd, sampleKernel(), smb, &smp, sizeof(smp), ceilDiv(bandPixels * spp, 64));
         cmd->endPass();
         cmd->barrier();
@@ -466,8 +481,8 @@ class HiderImpl final : public Hider {
                     opt_.xwidth,
                     opt_.ywidth,
                     opt_.jitter ? 1u : 0u};
-      vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, pixelFlags};
-      dispatch2D(*cmd, *filter_, fb, &fp, sizeof(fp),
+      vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, pixelFlags, mpColour};
+      dispatch2D(*cmd, filter, fb, &fp, sizeof(fp),
                  ceilDiv(uint64_t(ceilDiv(b.out1 - b.out0, kFilterBlockY)) *
                              ceilDiv(image.width, kFilterBlockX),
                          64));
@@ -580,8 +595,9 @@ class HiderImpl final : public Hider {
   int regionX0_ = 0, regionY0_ = 0, regionW_ = 0, regionH_ = 0;
   size_t maxBinding_ = 0;
   uint32_t maxSlots_ = 0;
-  // The kernels of transparent micropolygons (prefix sum, row offsets, scatter, the layered
-  // compositor) are built the first time a frame has some, not for every opaque frame.
+  // Kernels that only some frames need (those of transparent micropolygons: prefix sum, row
+  // offsets, scatter, the layered compositor; the smooth raster and its contest passes; the
+  // filter's other colour sources) are built the first time a frame needs them.
   const vk::Pipeline& lazy(std::shared_ptr<vk::Pipeline>& slot, const char* path, uint32_t buffers,
                            uint32_t pushBytes, const std::string& defines = "",
                            std::vector<vk::BindingKind> kinds = {}) {
@@ -589,7 +605,34 @@ class HiderImpl final : public Hider {
     return *slot;
   }
   const vk::Pipeline& sampleKernel() {
-    return lazy(sample_, "hide/sample.comp", 10, sizeof(SamplePush), sampleDefines_, poolKinds(10));
+    std::vector<vk::BindingKind> kinds = poolKinds(11);
+    kinds[10] = vk::BindingKind::TexelRgba32f;  // mpColour
+    return lazy(sample_, "hide/sample.comp", 11, sizeof(SamplePush), sampleDefines_, kinds);
+  }
+  // The opaque raster without (smooth false) or with the colour stores and contested bits of
+  // smooth-shaded micropolygons; the smooth one comes with its contest passes.
+  const vk::Pipeline& rasterKernel(bool smooth) {
+    std::vector<vk::BindingKind> kinds = poolKinds(12);
+    kinds[4] = vk::BindingKind::TexelRg32ui;     // rects
+    kinds[10] = vk::BindingKind::TexelR32ui;     // band slots
+    kinds[11] = vk::BindingKind::TexelRgba32ui;  // band info
+    const std::string defines =
+        strataDefines_ + "#define SMOOTH_RASTER " + (smooth ? "1" : "0") + "\n";
+    if (smooth) {
+      lazy(contestList_, "hide/contest_list.comp", 2, sizeof(ScanPush), "",
+           {vk::BindingKind::TexelR32ui, vk::BindingKind::Storage});
+      lazy(resolve_, "hide/resolve.comp", 8, sizeof(ResolvePush), strataDefines_, poolKinds(8));
+      lazy(resolveArgs_, "hide/resolve_args.comp", 1, sizeof(ScanPush));
+    }
+    return lazy(smooth ? rasterSmooth_ : raster_, "hide/raster.comp", 12, sizeof(RasterPush),
+                defines, std::move(kinds));
+  }
+  const vk::Pipeline& filterKernel(ColourSource source) {
+    return lazy(
+        filters_[source], "filter/filter.comp", 6, sizeof(FilterPush),
+        filterDefines_ + "#define COLOUR_SOURCE " + std::to_string(source) + "\n",
+        {vk::BindingKind::TexelRgba32f, vk::BindingKind::TexelRg32ui, vk::BindingKind::Storage,
+         vk::BindingKind::Storage, vk::BindingKind::TexelR32ui, vk::BindingKind::TexelRgba32f});
   }
   // Bindings 0-3 of the sampling kernels: the pool read as texel buffers (hide/pool.glsl),
   // the rest storage buffers.
@@ -600,9 +643,10 @@ class HiderImpl final : public Hider {
     k[3] = vk::BindingKind::TexelRgba32ui;
     return k;
   }
-  std::string sampleDefines_;
+  std::string sampleDefines_, strataDefines_, filterDefines_;
   std::shared_ptr<vk::Pipeline> project_, setup_, scan_, scanAdd_, rowOffsets_, scatter_, sample_,
-      raster_, resolve_, resolveArgs_, contestList_, bandBin_, bandArgs_, filter_;
+      raster_, rasterSmooth_, resolve_, resolveArgs_, contestList_, bandBin_, bandArgs_;
+  std::shared_ptr<vk::Pipeline> filters_[3];  // by ColourSource
   vk::Buffer verts_[3], gridInfo_;
   std::vector<vk::Buffer> retired_;
   uint32_t slots_ = 0, capacity_ = 0;

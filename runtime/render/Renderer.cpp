@@ -479,7 +479,8 @@ void Renderer::renderWorld(const state::World& world) {
       r.objectMatrix = fr.addMatrix(item.objectToCamera);
       r.lightList = fr.lightListOf(on);
       r.flags = (p.flipNormals ? TSL_GRID_FLIP_NORMALS : 0u) |
-                (a.sides == 2 ? TSL_GRID_TWO_SIDED : 0u) | (p.hasN ? TSL_GRID_HAS_N : 0u);
+                (a.sides == 2 ? TSL_GRID_TWO_SIDED : 0u) | (p.hasN ? TSL_GRID_HAS_N : 0u) |
+                (a.smoothShading ? 0u : TSL_GRID_CONSTANT_SHADING);
       std::map<std::string, uint32_t> rowOf;
       std::vector<geom::RowBinding> bindings = geom::builtinRows(p);
       uint32_t rows = TSL_ROW_BUILTIN_COUNT;

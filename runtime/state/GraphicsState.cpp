@@ -502,6 +502,14 @@ void GraphicsState::request(const rib::Request& r) {
   } else if (n == "ReverseOrientation") {
     Attributes& a = mutableAttributes();
     a.orientationRH = !a.orientationRH;
+  } else if (n == "ShadingInterpolation") {
+    const std::string* t = stringArg(r, 0);
+    if (!t) return;
+    if (*t == "constant" || *t == "smooth")
+      mutableAttributes().smoothShading = *t == "smooth";
+    else
+      report(rib::Severity::Error, r,
+             "unknown shading interpolation \"" + *t + "\" (constant, smooth)");
   } else if (n == "ShadingRate") {
     if (!need(1)) return;
     mutableAttributes().shadingRate = std::max(v[0], 1e-3f);
@@ -559,9 +567,8 @@ void GraphicsState::request(const rib::Request& r) {
   // ---- Accepted without effect on rendering here ----
   else if (n == "version" || n == "Declare" || n == "ColorSamples" || n == "Hider" ||
            n == "RelativeDetail" || n == "Detail" || n == "DetailRange" || n == "ErrorHandler" ||
-           n == "Shutter" || n == "Imager" || n == "Matte" || n == "ShadingInterpolation" ||
-           n == "GeometricApproximation" || n == "Exterior" || n == "Interior" ||
-           n == "TextureCoordinates" || n == "Bound") {
+           n == "Shutter" || n == "Imager" || n == "Matte" || n == "GeometricApproximation" ||
+           n == "Exterior" || n == "Interior" || n == "TextureCoordinates" || n == "Bound") {
     // No rendering effect yet; the request stream stays valid.
   } else {
     if (!warnedOnce_[n]) {

@@ -98,6 +98,9 @@ struct Attributes {
   int sides = 2;
   bool orientationRH = false;  // absolute handedness of the orientation (default "outside" = lh)
   float shadingRate = 1;
+  // ShadingInterpolation: false "constant" (the RISpec default: one colour and opacity per
+  // micropolygon), true "smooth" (Gouraud across it).
+  bool smoothShading = false;
   std::array<float, 16> ubasis, vbasis;  // row-vector basis matrices (default Bezier)
   int ustep = 3, vstep = 3;
   float displacementBound = 0;  // Attribute "displacementbound" "sphere", in object space units

@@ -176,6 +176,16 @@ TEST(Objects, Errors) {
 // ---- Detail ----
 
 // Orthographic 100x100 image over screen [-1,1]^2: a bound of side s covers (50 s)^2 pixels.
+TEST(ShadingInterpolation, UnknownTypeIsAnErrorAndLeavesTheAttribute) {
+  Parsed r(
+      "WorldBegin ShadingInterpolation \"smooth\" ShadingInterpolation \"phong\" "
+      "Sphere 1 -1 1 360 WorldEnd");
+  EXPECT_EQ(r.errors(), 1u);
+  EXPECT_TRUE(r.said("unknown shading interpolation \"phong\" (constant, smooth)"));
+  ASSERT_EQ(r.world().geometry.size(), 1u);
+  EXPECT_TRUE(r.world().geometry[0].attributes->smoothShading);
+}
+
 TEST(Detail, RangesSelectByRasterArea) {
   std::string scene =
       "Format 100 100 1 Projection \"orthographic\" WorldBegin "
@@ -314,7 +324,7 @@ TEST(Scoping, AttributeEndRestoresEveryAttribute) {
   Parsed r(
       "WorldBegin Attribute \"identifier\" \"name\" [\"outer\"] "
       "AttributeBegin Color [1 0 0] Opacity [0.5 0.5 0.5] Surface \"matte\" Sides 1 "
-      "ShadingRate 4 Basis \"catmull-rom\" 1 \"catmull-rom\" 1 "
+      "ShadingRate 4 ShadingInterpolation \"smooth\" Basis \"catmull-rom\" 1 \"catmull-rom\" 1 "
       "Attribute \"identifier\" \"name\" [\"inner\"] Attribute \"user\" \"float k\" [3] "
       "Detail [0 1 0 1 0 1] DetailRange 0 0 1e30 1e30 "
       "MotionBegin [0 1] Translate 0 0 0 Translate 1 0 0 MotionEnd "
@@ -331,6 +341,8 @@ TEST(Scoping, AttributeEndRestoresEveryAttribute) {
   EXPECT_TRUE(in.surface && !out.surface);
   EXPECT_EQ(out.sides, 2);
   EXPECT_EQ(out.shadingRate, 1.f);
+  EXPECT_TRUE(in.smoothShading);
+  EXPECT_FALSE(out.smoothShading);  // the RISpec default is "constant"
   EXPECT_EQ(out.ustep, 3);
   EXPECT_TRUE(in.user.count("user") && !out.user.count("user"));
   EXPECT_TRUE(in.hasDetail && !out.hasDetail);

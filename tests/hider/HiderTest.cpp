@@ -691,29 +691,43 @@ TEST_F(GpuTest, HiderFrameWrittenInPlaceMatchesADownloadedCropOfIt) {
 }
 
 TEST_F(GpuTest, HiderBandsAndBatchesDoNotChangeTheImage) {
-  HiderOptions o = baseOptions(120, 90);
-  o.filter = "catmull-rom";
-  o.xwidth = o.ywidth = 4;
-  auto grids =
-      discGrids(60.0, 45.0, 38.0, 40, 11, 16, 3.0f, {0.7f, 0.2f, 0.4f}, TSL_GRID_TWO_SIDED);
-  HiderStats one, many;
-  Image a = hideGrids(ctx(), o, grids, 1, &one);
-  o.sampleMemoryBytes = 1 << 20;  // forces bands of a few rows
-  Image b = hideGrids(ctx(), o, grids, 7, &many);
-  EXPECT_EQ(one.bands, 1);
-  EXPECT_GT(many.bands, 3);
-  EXPECT_EQ(one.micropolygons, 40u * 10 * 15);
-  EXPECT_EQ(many.micropolygons, one.micropolygons);
-  EXPECT_EQ(many.visibleMicropolygons, one.visibleMicropolygons);
-  for (size_t i = 0; i < a.rgba.size(); ++i) ASSERT_NEAR(a.rgba[i], b.rgba[i], 1e-6) << i;
-  for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], b.z[i]) << i;
-  // Candidate lists built per band (frames whose lists do not fit at once) give the same image.
-  o.scatterOnce = false;
-  HiderStats perBand;
-  Image c = hideGrids(ctx(), o, grids, 7, &perBand);
-  EXPECT_EQ(perBand.bands, many.bands);
-  for (size_t i = 0; i < a.rgba.size(); ++i) ASSERT_NEAR(a.rgba[i], c.rgba[i], 1e-6) << i;
-  for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], c.z[i]) << i;
+  // Smooth grids (own sample colours, contest passes) and "constant" ones (colours by name, no
+  // per-sample colours: bands of 8 bytes a sample); a uniformly coloured disc looks the same
+  // either way.
+  Image smooth;
+  for (uint32_t shading : {0u, uint32_t(TSL_GRID_CONSTANT_SHADING)}) {
+    SCOPED_TRACE(shading ? "constant" : "smooth");
+    HiderOptions o = baseOptions(120, 90);
+    o.filter = "catmull-rom";
+    o.xwidth = o.ywidth = 4;
+    auto grids = discGrids(60.0, 45.0, 38.0, 40, 11, 16, 3.0f, {0.7f, 0.2f, 0.4f},
+                           TSL_GRID_TWO_SIDED | shading);
+    HiderStats one, many;
+    Image a = hideGrids(ctx(), o, grids, 1, &one);
+    o.sampleMemoryBytes = 1 << 20;  // forces bands of a few rows
+    Image b = hideGrids(ctx(), o, grids, 7, &many);
+    EXPECT_EQ(one.bands, 1);
+    EXPECT_GT(many.bands, shading ? 1 : 3);  // (a third of the bytes per sample: taller bands)
+    EXPECT_EQ(one.micropolygons, 40u * 10 * 15);
+    EXPECT_EQ(many.micropolygons, one.micropolygons);
+    EXPECT_EQ(many.visibleMicropolygons, one.visibleMicropolygons);
+    for (size_t i = 0; i < a.rgba.size(); ++i) ASSERT_NEAR(a.rgba[i], b.rgba[i], 1e-6) << i;
+    for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], b.z[i]) << i;
+    // Candidate lists built per band (frames whose lists do not fit at once) give the same
+    // image.
+    o.scatterOnce = false;
+    HiderStats perBand;
+    Image c = hideGrids(ctx(), o, grids, 7, &perBand);
+    EXPECT_EQ(perBand.bands, many.bands);
+    for (size_t i = 0; i < a.rgba.size(); ++i) ASSERT_NEAR(a.rgba[i], c.rgba[i], 1e-6) << i;
+    for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], c.z[i]) << i;
+    if (!shading) {
+      smooth = std::move(a);
+    } else {
+      for (size_t i = 0; i < a.rgba.size(); ++i) ASSERT_NEAR(a.rgba[i], smooth.rgba[i], 1e-6) << i;
+      for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], smooth.z[i]) << i;
+    }
+  }
 }
 
 // The pool size hint (Hider::expectGrids) only changes how the pool is allocated: exact,

@@ -86,10 +86,16 @@ double filtered(const std::function<double(double, double)>& f, double cx, doubl
   return s / w;
 }
 
-// Test 1: matte + distantlight: Kd * Cs * intensity * N.L in the interior within 1%.
+// Test 1: matte + distantlight: Kd * Cs * intensity * N.L in the interior within 1%. Shaded
+// "smooth", every interior pixel; with the RISpec default "constant" (each micropolygon flat,
+// its corners' mean), the issue's criterion (at least 20 interior pixels within 1%) and every
+// interior pixel within the faceting error of one-pixel micropolygons (2.5%; 1.7% measured).
 TEST_F(GpuTest, MatteSphereUnderDistantLightIsLambertian) {
-  // Orthographic camera: ScreenWindow [-1.5,1.5]^2 on 96x96 pixels; unit sphere at z = 5.
-  Rendered r = render(R"(
+  for (const char* interpolation : {"smooth", "constant"}) {
+    SCOPED_TRACE(interpolation);
+    const bool smooth = std::string(interpolation) == "smooth";
+    // Orthographic camera: ScreenWindow [-1.5,1.5]^2 on 96x96 pixels; unit sphere at z = 5.
+    Rendered r = render(std::string(R"(
     Format 96 96 1
     Projection "orthographic"
     ScreenWindow -1.5 1.5 -1.5 1.5
@@ -99,39 +105,51 @@ TEST_F(GpuTest, MatteSphereUnderDistantLightIsLambertian) {
     WorldBegin
       LightSource "distantlight" 1 "intensity" [1.2] "from" [0 0 0] "to" [1 -1 2]
       Surface "matte" "Ka" [0] "Kd" [0.8]
-      Color [1 0.5 0.25]
+      Color [1 0.5 0.25])") +
+                        (smooth ? "\n      ShadingInterpolation \"smooth\"" : "") + R"(
       Sphere 1 -1 1 360
     WorldEnd)");
-  ASSERT_EQ(r.image.width, 96);
-  // Direction towards the light: -(to - from), normalised.
-  double L[3] = {-1 / std::sqrt(6.0), 1 / std::sqrt(6.0), -2 / std::sqrt(6.0)};
-  double Cs[3] = {1, 0.5, 0.25};
-  auto toScreen = [](double px, double py, double* x, double* y) {
-    *x = -1.5 + 3 * px / 96;
-    *y = 1.5 - 3 * py / 96;
-  };
-  int checked = 0;
-  for (int py = 0; py < 96; ++py)
-    for (int px = 0; px < 96; ++px) {
-      double x, y;
-      toScreen(px + 0.5, py + 0.5, &x, &y);
-      if (x * x + y * y > 0.8 * 0.8) continue;  // interior only (filter support off the edge)
-      auto lambert = [&](double rx, double ry) {
-        double sx, sy;
-        toScreen(rx, ry, &sx, &sy);
-        double nz = -std::sqrt(std::max(0.0, 1 - sx * sx - sy * sy));
-        return std::max(0.0, sx * L[0] + sy * L[1] + nz * L[2]);
-      };
-      double ndotl = filtered(lambert, px + 0.5, py + 0.5);
-      if (ndotl < 0.2) continue;
-      for (int c = 0; c < 3; ++c) {
-        double expect = 0.8 * Cs[c] * 1.2 * ndotl;
-        ASSERT_NEAR(r.at(px, py, c), expect, 0.01 * expect) << px << "," << py << " c" << c;
+    ASSERT_EQ(r.image.width, 96);
+    // Direction towards the light: -(to - from), normalised.
+    double L[3] = {-1 / std::sqrt(6.0), 1 / std::sqrt(6.0), -2 / std::sqrt(6.0)};
+    double Cs[3] = {1, 0.5, 0.25};
+    auto toScreen = [](double px, double py, double* x, double* y) {
+      *x = -1.5 + 3 * px / 96;
+      *y = 1.5 - 3 * py / 96;
+    };
+    int checked = 0, within1 = 0;
+    double worst = 0;
+    for (int py = 0; py < 96; ++py)
+      for (int px = 0; px < 96; ++px) {
+        double x, y;
+        toScreen(px + 0.5, py + 0.5, &x, &y);
+        if (x * x + y * y > 0.8 * 0.8) continue;  // interior only (filter support off the edge)
+        auto lambert = [&](double rx, double ry) {
+          double sx, sy;
+          toScreen(rx, ry, &sx, &sy);
+          double nz = -std::sqrt(std::max(0.0, 1 - sx * sx - sy * sy));
+          return std::max(0.0, sx * L[0] + sy * L[1] + nz * L[2]);
+        };
+        double ndotl = filtered(lambert, px + 0.5, py + 0.5);
+        if (ndotl < 0.2) continue;
+        double pixelWorst = 0;
+        for (int c = 0; c < 3; ++c) {
+          double expect = 0.8 * Cs[c] * 1.2 * ndotl;
+          pixelWorst = std::max(pixelWorst, std::fabs(r.at(px, py, c) - expect) / expect);
+          ASSERT_NEAR(r.at(px, py, c), expect, (smooth ? 0.01 : 0.025) * expect)
+              << px << "," << py << " c" << c;
+        }
+        EXPECT_NEAR(r.at(px, py, 3), 1.0, 1e-4);
+        within1 += pixelWorst <= 0.01;
+        worst = std::max(worst, pixelWorst);
+        ++checked;
       }
-      EXPECT_NEAR(r.at(px, py, 3), 1.0, 1e-4);
-      ++checked;
-    }
-  EXPECT_GE(checked, 20);
+    EXPECT_GE(checked, 20);
+    EXPECT_GE(within1, 20);
+    RecordProperty(std::string(interpolation) + "_worst_relative_error", std::to_string(worst));
+    RecordProperty(std::string(interpolation) + "_within_1_percent",
+                   std::to_string(within1) + " of " + std::to_string(checked));
+  }
 }
 
 // Test 2: sum of alpha = area of the perspective projection of a sphere (an ellipse).
@@ -378,6 +396,139 @@ TEST_F(GpuTest, PlasticWithPointAndSpotLightsMatchesSpecFormulas) {
     }
   EXPECT_GT(checked, 1000);
   RecordProperty("worst_abs_error", std::to_string(worst));
+}
+
+// ShadingInterpolation (RISpec 3.2 section 4.2.8; the default is "constant"). A bilinear patch
+// whose red ramps linearly across the frame (Cs = u), big micropolygons (ShadingRate 16), a
+// 1x1 box filter: "smooth" pixels are the ramp at their centres; "constant" pixels inside one
+// micropolygon all have its corners' mean, the ramp at its centre.
+std::string rampScene(const std::string& interpolation, const std::string& extra = "") {
+  // 64 x 16 pixels over x in [-2, 2]: the patch covers x in [-1.5, 1.5] = pixels [8, 56).
+  return R"(
+    Format 64 16 1
+    Projection "orthographic"
+    ScreenWindow -2 2 -0.5 0.5
+    PixelSamples 4 4
+    PixelFilter "box" 1 1
+    ShadingRate 16
+    Translate 0 0 5
+    WorldBegin
+      Surface "constant")" +
+         (interpolation.empty() ? "" : "\n      ShadingInterpolation \"" + interpolation + "\"") +
+         R"(
+      Patch "bilinear" "P" [-1.5 1 0  1.5 1 0  -1.5 -1 0  1.5 -1 0]
+                       "Cs" [0 0 0  1 0 0  0 0 0  1 0 0]
+    )" + extra +
+         "\n    WorldEnd";
+}
+double rampAt(int px) {
+  return (-2 + (px + 0.5) / 16.0 + 1.5) / 3;
+}
+
+TEST_F(GpuTest, SmoothShadingInterpolatesAcrossMicropolygons) {
+  Rendered r = render(rampScene("smooth"));
+  for (int y = 0; y < 16; ++y)
+    for (int x = 9; x < 55; ++x) {
+      // Jittered samples average to the pixel centre within a small fraction of a pixel.
+      ASSERT_NEAR(r.at(x, y, 0), rampAt(x), 2e-3) << x << "," << y;
+      ASSERT_NEAR(r.at(x, y, 3), 1.0, 1e-5);
+    }
+}
+
+TEST_F(GpuTest, ConstantShadingGivesEachMicropolygonTheMeanOfItsCorners) {
+  for (const char* interpolation : {"constant", ""}) {  // "": the RISpec default
+    SCOPED_TRACE(std::string("ShadingInterpolation \"") + interpolation + "\"");
+    Rendered r = render(rampScene(interpolation));
+    for (int y = 0; y < 16; ++y) {
+      // Runs of equal pixels: the pixels inside one micropolygon.
+      std::vector<std::pair<int, int>> runs;  // [first, last]
+      int equalPairs = 0;
+      for (int x = 9; x < 55; ++x) {
+        bool same = x > 9 && r.at(x, y, 0) == r.at(x - 1, y, 0);
+        equalPairs += same;
+        if (same)
+          runs.back().second = x;
+        else
+          runs.push_back({x, x});
+        ASSERT_NEAR(r.at(x, y, 3), 1.0, 1e-5);
+      }
+      // Micropolygons about 4 pixels wide: most neighbours share one (smooth shading gives
+      // none: the ramp differs by 1/48 per pixel).
+      EXPECT_GE(equalPairs, 20) << "row " << y;
+      // The n micropolygons across split u evenly, so a micropolygon's mean is (k + 1/2) / n:
+      // n from the step between the values of neighbouring runs.
+      std::vector<double> values;
+      for (auto [a, b] : runs)
+        if (b > a) values.push_back(r.at(a, y, 0));
+      ASSERT_GE(values.size(), 6u) << "row " << y;
+      double step = 1;
+      for (size_t i = 1; i < values.size(); ++i)
+        step = std::min(step, std::fabs(values[i] - values[i - 1]));
+      const double n = std::round(1 / step);
+      ASSERT_GE(n, 6);
+      for (auto [a, b] : runs) {
+        if (b == a) continue;
+        double k = r.at(a, y, 0) * n - 0.5;
+        EXPECT_NEAR(k, std::round(k), 1e-3) << "run " << a << ".." << b << " row " << y;
+        // ... and it is the micropolygon around the run: the ramp at the run's centre.
+        EXPECT_NEAR(r.at(a, y, 0), rampAt(a) + (b - a) / 96.0, 1.0 / n) << a << ".." << b;
+      }
+    }
+  }
+}
+
+// One frame with constant and smooth opaque grids (the smooth raster, the filter's mixed colour
+// source) gives each patch exactly the pixels it gets alone (by-name and own colours).
+TEST_F(GpuTest, ConstantAndSmoothGridsInOneFrameMatchTheirSeparateRenders) {
+  const std::string header = R"(
+    Format 64 16 1
+    Projection "orthographic"
+    ScreenWindow -2 2 -0.5 0.5
+    PixelSamples 4 4
+    PixelFilter "box" 1 1
+    ShadingRate 16
+    Translate 0 0 5
+    WorldBegin
+      Surface "constant"
+  )";
+  const std::string left = R"(AttributeBegin ShadingInterpolation "constant"
+      Patch "bilinear" "P" [-1.9 1 0  -0.1 1 0  -1.9 -1 0  -0.1 -1 0] "Cs" [0 0 1  1 0 1  0 0 1  1 0 1]
+      AttributeEnd
+  )";
+  const std::string right = R"(AttributeBegin ShadingInterpolation "smooth"
+      Patch "bilinear" "P" [0.1 1 0  1.9 1 0  0.1 -1 0  1.9 -1 0] "Cs" [0 1 0  1 1 0  0 1 0  1 1 0]
+      AttributeEnd
+  )";
+  Rendered both = render(header + left + right + "WorldEnd");
+  Rendered l = render(header + left + "WorldEnd");
+  Rendered rr = render(header + right + "WorldEnd");
+  int covered = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 64; ++x)
+      for (int c = 0; c < 4; ++c) {
+        ASSERT_NEAR(both.at(x, y, c), l.at(x, y, c) + rr.at(x, y, c), 1e-6)
+            << x << "," << y << " c" << c;
+        covered += c == 3 && both.at(x, y, 3) > 0.999f;
+      }
+  EXPECT_GE(covered, 16 * 50);
+}
+
+// A transparent "constant" quad over a "constant" ramp: the layered compositor takes the
+// raster's winner by name and the quad's own mean colour: Ci + (1 - Oi) * behind.
+TEST_F(GpuTest, TransparentConstantQuadCompositesOverTheConstantColourBehindIt) {
+  const std::string front = R"(Color [0 1 0] Opacity [0.5 0.5 0.5]
+      Polygon "P" [-1 -1 -1  1 -1 -1  1 1 -1  -1 1 -1])";
+  Rendered behind = render(rampScene("constant"));
+  Rendered both = render(rampScene("constant", front));
+  int checked = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 18; x < 46; ++x) {  // inside the quad (x in [-1, 1]: pixels [16, 48))
+      EXPECT_NEAR(both.at(x, y, 0), 0.5 * behind.at(x, y, 0), 1e-5) << x << "," << y;
+      EXPECT_NEAR(both.at(x, y, 1), 0.5, 1e-5) << x << "," << y;
+      EXPECT_NEAR(both.at(x, y, 3), 1.0, 1e-5) << x << "," << y;
+      ++checked;
+    }
+  EXPECT_EQ(checked, 16 * 28);
 }
 
 }  // namespace

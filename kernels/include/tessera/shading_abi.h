@@ -120,6 +120,9 @@
 #define TSL_GRID_FLIP_NORMALS 1u /* Orientation opposite to the coordinate system's handedness */
 #define TSL_GRID_TWO_SIDED 2u
 #define TSL_GRID_HAS_N 4u /* N row holds user normals; else N = Ng on entry */
+/* ShadingInterpolation "constant": the hider gives each micropolygon the mean of its four
+   corners' Ci and Oi (kernels/hide/common.glsl); without it, "smooth" (Gouraud). */
+#define TSL_GRID_CONSTANT_SHADING 8u
 
 /* TslLight.flags */
 #define TSL_LIGHT_ON 1u
