@@ -7,6 +7,7 @@
 // sum, then scatter.comp). Records the constant colour of each kept micropolygon (mpColour)
 // and counts the smooth opaque ones (stats[5]: the host then picks the raster and filter
 // variants). One invocation per micropolygon slot.
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "include/tessera/shading_abi.h"
 #include "hide/common.glsl"
 
@@ -55,6 +56,10 @@ void main() {
   bool live = info.w != 0u && i + 1u < info.x && j + 1u < info.y;
   uint v00 = slot * HIDE_POOL_VERTS + k;
   uvec2 rect = uvec2(HIDE_INVALID);
+  // This micropolygon's counts and opaque rows, reduced per subgroup below: on lavapipe a
+  // shared-memory atomic is a loop over the lanes, taken or not (five of them were most of
+  // this pass).
+  uint visible = 0u, transparentCount = 0u, smoothCount = 0u, row0 = HIDE_INVALID, row1 = 0u;
   if (live) {
     vec3 p00 = hideVerts0(v00).xyz, p10 = hideVerts0(v00 + 1u).xyz;
     vec3 p01 = hideVerts0(v00 + nu).xyz, p11 = hideVerts0(v00 + nu + 1u).xyz;
@@ -79,17 +84,28 @@ void main() {
         for (uint y = l.y; y <= h.y; ++y)
           for (uint x = l.x; x <= h.x; ++x) atomicAdd(counts[y * uint(pc.rw) + x], 1u);
       mpColour[v00] = vec4(hideCornerColour(v00, nu, vec4(0.25)), 1.0);
-      atomicAdd(sharedVisible, 1u);
-      if (transparent) {
-        atomicAdd(sharedTransparent, 1u);
-      } else {
-        atomicMin(sharedRow0, l.y);
-        atomicMax(sharedRow1, h.y);
-        if ((info.z & TSL_GRID_CONSTANT_SHADING) == 0u) atomicAdd(sharedSmooth, 1u);
+      visible = 1u;
+      transparentCount = transparent ? 1u : 0u;
+      if (!transparent) {
+        row0 = l.y;
+        row1 = h.y;
+        smoothCount = (info.z & TSL_GRID_CONSTANT_SHADING) == 0u ? 1u : 0u;
       }
     }
   }
   if (slot < pc.numSlots) rects[v00] = rect;
+  visible = subgroupAdd(visible);
+  transparentCount = subgroupAdd(transparentCount);
+  smoothCount = subgroupAdd(smoothCount);
+  row0 = subgroupMin(row0);
+  row1 = subgroupMax(row1);
+  if (subgroupElect() && visible != 0u) {
+    atomicAdd(sharedVisible, visible);
+    atomicAdd(sharedTransparent, transparentCount);
+    atomicAdd(sharedSmooth, smoothCount);
+    atomicMin(sharedRow0, row0);
+    atomicMax(sharedRow1, row1);
+  }
   barrier();
   if (k == 0u && slot < pc.numSlots) {
     atomicAdd(stats[0], info.w);
