@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace tessera::geom {
 namespace {
@@ -239,6 +241,24 @@ const PrimVar* Primitive::primvar(const std::string& name) const {
   return nullptr;
 }
 
+namespace {
+// cos and sin of an angle, remembered per thread in a small direct-mapped table: the split
+// evaluates nets of 5 x 5 points (and the facing test the same points again), so most angles
+// repeat; sin and cos were most of its cost. Same values as computing them.
+void cosSin(double a, double* c, double* s) {
+  struct Entry {
+    double angle = NAN, c = 0, s = 0;
+  };
+  thread_local Entry table[32];
+  uint64_t bits;
+  std::memcpy(&bits, &a, sizeof bits);
+  Entry& e = table[(bits * 0x9E3779B97F4A7C15ull) >> 59];
+  if (!(e.angle == a)) e = {a, std::cos(a), std::sin(a)};
+  *c = e.c;
+  *s = e.s;
+}
+}  // namespace
+
 void evalQuadric(QuadricType type, const std::array<float, 8>& q, double u, double v, Vec3* P,
                  Vec3* dPdu, Vec3* dPdv) {
   auto thetaOf = [&](int i) { return q[i] * kDeg; };
@@ -246,8 +266,7 @@ void evalQuadric(QuadricType type, const std::array<float, 8>& q, double u, doub
   auto setTheta = [&](double thetaMax) {
     tmax = thetaMax;
     th = u * tmax;
-    c = std::cos(th);
-    s = std::sin(th);
+    cosSin(th, &c, &s);
   };
   switch (type) {
     case QuadricType::Sphere: {
@@ -257,8 +276,20 @@ void evalQuadric(QuadricType type, const std::array<float, 8>& q, double u, doub
         double a = r != 0 ? std::clamp(z / r, -1.0, 1.0) : 0;
         return std::asin(a);
       };
-      double p0 = phiOf(q[1]), p1 = phiOf(q[2]), dphi = p1 - p0, ph = p0 + v * dphi;
-      double cp = std::cos(ph), sp = std::sin(ph);
+      // The latitude range depends on the parameters only: kept from the previous call (the
+      // split evaluates one sphere's nets hundreds of times in a row; two asin a point were a
+      // third of its cost). NaN parameters never match, so they are recomputed.
+      thread_local float lastR = NAN, lastZ0 = NAN, lastZ1 = NAN;
+      thread_local double lastP0 = 0, lastP1 = 0;
+      if (!(q[0] == lastR && q[1] == lastZ0 && q[2] == lastZ1)) {
+        lastR = q[0];
+        lastZ0 = q[1];
+        lastZ1 = q[2];
+        lastP0 = phiOf(q[1]);
+        lastP1 = phiOf(q[2]);
+      }
+      double p0 = lastP0, p1 = lastP1, dphi = p1 - p0, ph = p0 + v * dphi, cp, sp;
+      cosSin(ph, &cp, &sp);
       *P = {r * c * cp, r * s * cp, r * sp};
       *dPdu = {-tmax * r * s * cp, tmax * r * c * cp, 0};
       *dPdv = {-dphi * r * c * sp, -dphi * r * s * sp, dphi * r * cp};
@@ -312,7 +343,9 @@ void evalQuadric(QuadricType type, const std::array<float, 8>& q, double u, doub
     case QuadricType::Torus: {
       double R = q[0], r = q[1], p0 = q[2] * kDeg, p1 = q[3] * kDeg, dphi = p1 - p0;
       setTheta(thetaOf(4));
-      double ph = p0 + v * dphi, cp = std::cos(ph), sp = std::sin(ph), rr = R + r * cp;
+      double ph = p0 + v * dphi, cp, sp;
+      cosSin(ph, &cp, &sp);
+      double rr = R + r * cp;
       *P = {rr * c, rr * s, r * sp};
       *dPdu = {-tmax * rr * s, tmax * rr * c, 0};
       *dPdv = {-dphi * r * sp * c, -dphi * r * sp * s, dphi * r * cp};

@@ -124,19 +124,27 @@ bool facesAway(const Primitive& prim, const state::Camera& cam, const Bound& b, 
   double al = length(axis);
   if (!(al > 1e-9)) return false;
   axis = axis * (1.0 / al);
-  double spread = 0, step = 0;
-  auto angle = [](const Vec3& a, const Vec3& c) {
-    return std::acos(std::clamp(dot(a, c), -1.0, 1.0));
-  };
+  // The largest angles (axis to a normal, between neighbouring normals) as their cosines, the
+  // smallest dot products: no acos per pair.
+  double cosSpread = 1, cosStep = 1;
+  auto cosine = [](const Vec3& a, const Vec3& c) { return std::clamp(dot(a, c), -1.0, 1.0); };
   for (int j = 0; j < kNet; ++j)
     for (int i = 0; i < kNet; ++i) {
-      spread = std::max(spread, angle(axis, n[j][i]));
-      if (i + 1 < kNet) step = std::max(step, angle(n[j][i], n[j][i + 1]));
-      if (j + 1 < kNet) step = std::max(step, angle(n[j][i], n[j + 1][i]));
+      cosSpread = std::min(cosSpread, cosine(axis, n[j][i]));
+      if (i + 1 < kNet) cosStep = std::min(cosStep, cosine(n[j][i], n[j][i + 1]));
+      if (j + 1 < kNet) cosStep = std::min(cosStep, cosine(n[j][i], n[j + 1][i]));
     }
-  double half = spread + step + 1e-3;  // radians
-  if (half >= 0.5 * M_PI) return false;
-  double s = std::sin(half);
+  // half = spread + step + 1e-3 radians must stay below 90 degrees; both angles are then
+  // below 90 degrees (positive cosines), so cos(half) > 0 decides, and sin(half) follows from
+  // the angle-sum formulas.
+  if (!(cosSpread > 0 && cosStep > 0)) return false;
+  const double sinSpread = std::sqrt(1 - cosSpread * cosSpread);
+  const double sinStep = std::sqrt(1 - cosStep * cosStep);
+  const double cosSum = cosSpread * cosStep - sinSpread * sinStep;
+  const double sinSum = sinSpread * cosStep + cosSpread * sinStep;
+  const double ce = std::cos(1e-3), se = std::sin(1e-3);
+  if (!(cosSum * ce - sinSum * se > 0)) return false;
+  double s = sinSum * ce + cosSum * se;  // sin(half)
   // Back-facing where the normal points along the view direction (away from the eye at the
   // origin, or along +z for an orthographic camera).
   if (cam.orthographic) return axis.z > s;
