@@ -2456,8 +2456,13 @@ class Gen {
         "  g_u = tsl_rf(TSL_ROW_U);\n  g_v = tsl_rf(TSL_ROW_V);\n"
         "  g_du = tsl_rf(TSL_ROW_DU);\n  g_dv = tsl_rf(TSL_ROW_DV);\n"
         "  g_s = tsl_rf(TSL_ROW_S);\n  g_t = tsl_rf(TSL_ROW_T);\n"
-        "  g_Cs = tsl_rv(TSL_ROW_CS);\n  g_Os = tsl_rv(TSL_ROW_OS);\n"
-        "  g_dPdtime = tsl_rv(TSL_ROW_DPDTIME);\n"
+        // Constant Cs / Os come with the grid (the dicer writes no row for them); dPdtime is
+        // zero until grids move (shading_abi.h).
+        "  g_Cs = (tsl_grid.flags & TSL_GRID_CS_CONSTANT) != 0u ? tsl_pv(tsl_grid.constants)\n"
+        "                                                      : tsl_rv(TSL_ROW_CS);\n"
+        "  g_Os = (tsl_grid.flags & TSL_GRID_OS_CONSTANT) != 0u ? tsl_pv(tsl_grid.constants + 3u)\n"
+        "                                                      : tsl_rv(TSL_ROW_OS);\n"
+        "  g_dPdtime = vec3(0.0);\n"
         "  g_E = vec3(0.0);\n  g_I = g_P - g_E;\n"
         "  g_Ci = g_Cs;\n  g_Oi = g_Os;\n"
         "  g_ncomps = 3.0;\n  g_time = tsl_pc.time;\n  g_dtime = tsl_pc.dtime;\n  g_alpha = 1.0;\n";

@@ -69,8 +69,9 @@ bool degenerate(vec3 dPdu, vec3 dPdv) {
 void writeGlobals(Grid g, uint k, float u, float v, vec3 P, vec3 dPdu, vec3 dPdv, vec3 fallbackNg) {
   vec3 Ng = degenerate(dPdu, dPdv) ? fallbackNg : cross(dPdu, dPdv);
   // N, Ci and Oi are not written: the shading kernel takes N = Ng unless TSL_GRID_HAS_N (then
-  // the "N" primvar fills the row) and writes N, Ci and Oi itself; Cs and Os always come from
-  // primitive-variable records (geom::builtinRows). Stores dominate dicing.
+  // the "N" primvar fills the row) and writes N, Ci and Oi itself; Cs and Os come from
+  // primitive-variable records (geom::builtinRows) or, constant, with the grid record
+  // (TSL_GRID_CS_CONSTANT). Stores dominate dicing.
   put3(g, TSL_ROW_P, k, P);
   put3(g, TSL_ROW_NG, k, Ng);
   put3(g, TSL_ROW_DPDU, k, dPdu);
@@ -81,7 +82,7 @@ void writeGlobals(Grid g, uint k, float u, float v, vec3 P, vec3 dPdu, vec3 dPdv
   put(g, TSL_ROW_DV, k, (g.v1 - g.v0) / float(max(g.nv, 2u) - 1u));
   put(g, TSL_ROW_S, k, u);
   put(g, TSL_ROW_T, k, v);
-  put3(g, TSL_ROW_DPDTIME, k, vec3(0.0));
+  // dPdtime: the shading kernel takes zero (no grid moves yet), so its row is not written.
 }
 
 // Primitive variables: records of 4 words {destRow, components, interp, data} at pr[prim+18],

@@ -26,7 +26,7 @@ std::string embedded(const char* path) {
 
 }  // namespace
 
-std::vector<RowBinding> builtinRows(const Primitive& prim) {
+std::vector<RowBinding> builtinRows(const Primitive& prim, bool attributeRows) {
   std::vector<RowBinding> rows;
   bool hasCs = false, hasOs = false;
   for (const PrimVar& v : prim.primvars) {
@@ -46,6 +46,7 @@ std::vector<RowBinding> builtinRows(const Primitive& prim) {
   }
   // Cs and Os always have a row (the dice kernels write no default of their own: stores are
   // most of dicing); without attributes they are white and opaque, the RISpec defaults.
+  if (!attributeRows) return rows;
   if (!hasCs) {
     const std::array<float, 3> c =
         prim.attributes ? prim.attributes->color : std::array<float, 3>{1, 1, 1};

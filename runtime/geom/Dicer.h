@@ -42,8 +42,10 @@ struct RowBinding {
 };
 
 // The point-block rows of the primitive variables named like shading globals (Cs, Os, N, s,
-// t, st), with the attribute colour and opacity as constants when the primitive has no Cs/Os.
-std::vector<RowBinding> builtinRows(const Primitive& prim);
+// t, st), with the attribute colour and opacity as constants when the primitive has no Cs/Os;
+// attributeRows false leaves those two out (the caller passes them with the grid record,
+// TSL_GRID_CS_CONSTANT: constant rows were a quarter of dicing).
+std::vector<RowBinding> builtinRows(const Primitive& prim, bool attributeRows = true);
 
 // Appends the record of `prim` to `words` and returns its offset.
 uint32_t packPrimitive(const Primitive& prim, const std::vector<RowBinding>& rows,

@@ -101,6 +101,7 @@ struct PrimRecord {
   uint32_t lightList = TSL_NONE, objectMatrix = 0, flags = 0, id = 0;
   const state::Attributes* attributes = nullptr;  // for its host queries
   uint32_t queries = TSL_NONE;                    // TslGrid.queries
+  uint32_t constants = TSL_NONE;                  // TslGrid.constants
 };
 
 struct GridRec {
@@ -482,7 +483,22 @@ void Renderer::renderWorld(const state::World& world) {
                 (a.sides == 2 ? TSL_GRID_TWO_SIDED : 0u) | (p.hasN ? TSL_GRID_HAS_N : 0u) |
                 (a.smoothShading ? 0u : TSL_GRID_CONSTANT_SHADING);
       std::map<std::string, uint32_t> rowOf;
-      std::vector<geom::RowBinding> bindings = geom::builtinRows(p);
+      // Cs and Os without a primitive variable are the attribute's, the same at every point:
+      // they go with the grid record (params), not as rows the dicer would fill.
+      std::vector<geom::RowBinding> bindings = geom::builtinRows(p, false);
+      {
+        bool rowCs = false, rowOs = false;
+        for (const geom::RowBinding& b : bindings) {
+          rowCs = rowCs || b.row == TSL_ROW_CS;
+          rowOs = rowOs || b.row == TSL_ROW_OS;
+        }
+        if (!rowCs || !rowOs) {
+          r.constants = uint32_t(fr.params.w.size());
+          for (float c : a.color) fr.params.w.push_back(fbits(c));
+          for (float o : a.opacity) fr.params.w.push_back(fbits(o));
+          r.flags |= (rowCs ? 0u : TSL_GRID_CS_CONSTANT) | (rowOs ? 0u : TSL_GRID_OS_CONSTANT);
+        }
+      }
       uint32_t rows = TSL_ROW_BUILTIN_COUNT;
       r.surfaceParams =
           fr.paramBlock(*surf, a.surface ? a.surface.get() : nullptr, &p, &rowOf, &bindings, &rows);
@@ -733,6 +749,7 @@ void Renderer::renderWorld(const state::World& world) {
       t.flags = p.flags;
       t.primitive = p.id;
       t.queries = p.queries;
+      t.constants = p.constants;
       batchGrids.push_back(t);
       auto dg = geom::packDiceGrid(g.desc, t.dataBase, p.primBase, p.prim.flipNormals);
       auto& dw = diceWords[int(p.prim.family)];

@@ -531,5 +531,38 @@ TEST_F(GpuTest, TransparentConstantQuadCompositesOverTheConstantColourBehindIt) 
   EXPECT_EQ(checked, 16 * 28);
 }
 
+// Cs and Os come from a primitive variable (a point-block row the dicer fills) where the
+// primitive has one, else from Color / Opacity (with the grid record); each independently.
+TEST_F(GpuTest, PrimitiveVariablesOverrideColorAndOpacityEachOnItsOwn) {
+  const std::string header = R"(
+    Format 16 16 1
+    Projection "orthographic"
+    ScreenWindow 0 16 0 16
+    PixelSamples 2 2
+    PixelFilter "box" 1 1
+    WorldBegin
+      Surface "constant"
+      Color [1 0 0]
+      Opacity [1 1 1]
+  )";
+  // A constant Cs primitive variable over the attribute colour, opacity from the attribute.
+  Rendered a =
+      render(header +
+             R"(Polygon "P" [0 0 5  16 0 5  16 16 5  0 16 5] "constant color Cs" [0.2 0.4 0.6]
+    WorldEnd)");
+  // The attribute colour with a varying Os primitive variable.
+  Rendered b = render(header + R"(Color [0.5 0.25 1]
+      Polygon "P" [0 0 5  16 0 5  16 16 5  0 16 5] "varying color Os" [0.5 0.5 0.5  0.5 0.5 0.5  0.5 0.5 0.5  0.5 0.5 0.5]
+    WorldEnd)");
+  for (int y = 1; y < 15; ++y)
+    for (int x = 1; x < 15; ++x) {
+      const float ea[4] = {0.2f, 0.4f, 0.6f, 1.0f}, eb[4] = {0.25f, 0.125f, 0.5f, 0.5f};
+      for (int c = 0; c < 4; ++c) {
+        ASSERT_NEAR(a.at(x, y, c), ea[c], 1e-5) << x << "," << y << " c" << c;
+        ASSERT_NEAR(b.at(x, y, c), eb[c], 1e-5) << x << "," << y << " c" << c;
+      }
+    }
+}
+
 }  // namespace
 }  // namespace tessera

@@ -54,8 +54,10 @@
  * What the generated kernel (compiler/link linkGroup) reads and writes, in detail:
  *   - Workgroup w shades grids[pc.firstGrid + w] (w < pc.numGrids); invocation k < nu*nv is
  *     point k; invocations k >= nu*nv compute on a copy of point nu*nv-1 and write nothing.
- *   - Reads rows P, NG, DPDU, DPDV, U, V, DU, DV, S, T, CS, OS, DPDTIME, and N when
- *     TSL_GRID_HAS_N is set (else N = Ng). Ng as stored is dPdu x dPdv; the kernel negates it
+ *   - Reads rows P, NG, DPDU, DPDV, U, V, DU, DV, S, T, CS, OS, and N when
+ *     TSL_GRID_HAS_N is set (else N = Ng); Cs and Os from params[grid.constants] instead where
+ *     TSL_GRID_CS_CONSTANT / TSL_GRID_OS_CONSTANT is set. dPdtime is zero (no grid moves yet:
+ *     motion blur renders at shutter open), so its row is not read. Ng as stored is dPdu x dPdv; the kernel negates it
  *     (and the N derived from it, and calculatenormal()) when TSL_GRID_FLIP_NORMALS is set.
  *     E = (0,0,0), I = P - E, Ci = Cs and Oi = Os on entry to the surface.
  *   - Order: displacement, surface (its illuminance loops, diffuse(), specular() ... call
@@ -123,6 +125,10 @@
 /* ShadingInterpolation "constant": the hider gives each micropolygon the mean of its four
    corners' Ci and Oi (kernels/hide/common.glsl); without it, "smooth" (Gouraud). */
 #define TSL_GRID_CONSTANT_SHADING 8u
+/* Cs (Os) is the same at every point: the kernel reads it from params[grid.constants]
+   (params[grid.constants + 3]) instead of row CS (OS), which the dicer then does not write. */
+#define TSL_GRID_CS_CONSTANT 16u
+#define TSL_GRID_OS_CONSTANT 32u
 
 /* TslLight.flags */
 #define TSL_LIGHT_ON 1u
@@ -155,7 +161,10 @@ struct TslGrid {
   // textureinfo() answers; layout: tessera::sl::GroupQueries), or TSL_NONE. Was pad[0]; the
   // default keeps zero-initialised grids ("TslGrid g{}") meaning "no queries".
   uint32_t queries = TSL_NONE;
-  uint32_t pad[4];
+  // Word offset in params[] of the grid's constant Cs and Os (three floats each), read instead
+  // of their rows where TSL_GRID_CS_CONSTANT / TSL_GRID_OS_CONSTANT is set, or TSL_NONE.
+  uint32_t constants = TSL_NONE;
+  uint32_t pad[3];
 };
 static_assert(sizeof(TslGrid) == 64);
 
