@@ -44,8 +44,9 @@ std::vector<RowBinding> builtinRows(const Primitive& prim, bool attributeRows) {
     else if (v.name == "st" && v.components == 2)
       rows.push_back({&v, TSL_ROW_S, {}});
   }
-  // Cs and Os always have a row (the dice kernels write no default of their own: stores are
-  // most of dicing); without attributes they are white and opaque, the RISpec defaults.
+  // Without a primitive variable, Cs and Os get a row of the attributes' values (white and
+  // opaque without attributes, the RISpec defaults: the dice kernels write no default of their
+  // own), unless the caller passes those with the grid record (attributeRows false).
   if (!attributeRows) return rows;
   if (!hasCs) {
     const std::array<float, 3> c =
