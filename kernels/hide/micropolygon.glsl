@@ -9,13 +9,17 @@
 struct Micropolygon {
   uint v00, nu;
   vec4 z;  // camera depth of v00, v10, v01, v11
-  // Edge k: canonical origin o, direction d, and sg = +1 when that is the edge's own direction.
+  // Edge k: canonical origin o and direction d (its raw value, hideEdgeRawAt, is bitwise
+  // opposite for the two micropolygons sharing the edge).
   vec2 o0, o1, o2, o3, o4, d0, d1, d2, d3, d4;
-  float sg0, sg1, sg2, sg3, sg4;
+  // Per triangle edge: +-1, the edge's own direction (sg) times the triangle's orientation, so
+  // that a sample is inside where every signed value is positive (or zero with the tie rule),
+  // without a per-sample choice on the orientation.
+  float sA0, sA1, sA2, sB0, sB1, sB2;
   bool keepA, keepB;
   float orientA, orientB;
-  // 1 / (sum of the triangle's three edge values): the edge values of a point sum to the
-  // triangle's doubled area, so it is a per-triangle constant and the sample test needs no
+  // orientation / (sum of the triangle's three edge values): the edge values of a point sum to
+  // the triangle's doubled area, so it is a per-triangle constant and the sample test needs no
   // division (llvmpipe runs both triangles' code on every lane; divisions dominated it).
   float invA, invB;
   bool tieA0, tieA1, tieA2, tieB0, tieB1, tieB2;
@@ -29,15 +33,15 @@ void hideSetupEdge(vec2 a, vec2 b, out vec2 o, out vec2 d, out float sg) {
   sg = swapped ? -1.0 : 1.0;
 }
 
-// Value at p of an edge set up by hideSetupEdge, in the edge's own direction (see hideEdge).
-float hideEdgeAt(vec2 o, vec2 d, float sg, vec2 p) {
+// Value at p of an edge set up by hideSetupEdge, in its canonical direction (times sg: in the
+// edge's own direction, see hideEdge).
+float hideEdgeRawAt(vec2 o, vec2 d, vec2 p) {
   precise float r = d.x * (p.y - o.y) - d.y * (p.x - o.x);
-  return sg * r;
+  return r;
 }
 
-bool hideInside(float e, float orient, bool tie) {
-  return orient > 0.0 ? (e > 0.0 || (e == 0.0 && tie)) : (e < 0.0 || (e == 0.0 && tie));
-}
+// e: an edge value times the triangle's orientation (Micropolygon.sA0 ...).
+bool hideInside(float e, bool tie) { return e > 0.0 || (e == 0.0 && tie); }
 bool hideTie(vec2 a, vec2 b, float orient) {
   return orient > 0.0 ? hideTieInside(b - a) : hideTieInside(a - b);
 }
@@ -52,18 +56,27 @@ Micropolygon hideLoadMicropolygon(uint v00) {
        a11 = hideVerts0(v00 + nu + 1u);
   vec2 p00 = a00.xy, p10 = a10.xy, p01 = a01.xy, p11 = a11.xy;
   m.z = vec4(a00.z, a10.z, a01.z, a11.z);
-  hideSetupEdge(p00, p10, m.o0, m.d0, m.sg0);
-  hideSetupEdge(p10, p11, m.o1, m.d1, m.sg1);
-  hideSetupEdge(p00, p11, m.o2, m.d2, m.sg2);
-  hideSetupEdge(p11, p01, m.o3, m.d3, m.sg3);
-  hideSetupEdge(p01, p00, m.o4, m.d4, m.sg4);
+  float sg0, sg1, sg2, sg3, sg4;
+  hideSetupEdge(p00, p10, m.o0, m.d0, sg0);
+  hideSetupEdge(p10, p11, m.o1, m.d1, sg1);
+  hideSetupEdge(p00, p11, m.o2, m.d2, sg2);
+  hideSetupEdge(p11, p01, m.o3, m.d3, sg3);
+  hideSetupEdge(p01, p00, m.o4, m.d4, sg4);
   float areaA = hideArea(p00, p10, p11), areaB = hideArea(p00, p11, p01);
   m.keepA = hideKeepTriangle(areaA, info.z);
   m.keepB = hideKeepTriangle(areaB, info.z);
   m.orientA = sign(areaA);
   m.orientB = sign(areaB);
-  m.invA = 1.0 / areaA;
-  m.invB = 1.0 / areaB;
+  // Triangle A uses edges 0, 1 and the diagonal reversed; B the diagonal, 3 and 4. Products of
+  // +-1 and the weights' orientation factors below are exact: weights as without them.
+  m.sA0 = sg0 * m.orientA;
+  m.sA1 = sg1 * m.orientA;
+  m.sA2 = -sg2 * m.orientA;
+  m.sB0 = sg2 * m.orientB;
+  m.sB1 = sg3 * m.orientB;
+  m.sB2 = sg4 * m.orientB;
+  m.invA = (1.0 / areaA) * m.orientA;
+  m.invB = (1.0 / areaB) * m.orientB;
   m.tieA0 = hideTie(p00, p10, m.orientA);
   m.tieA1 = hideTie(p10, p11, m.orientA);
   m.tieA2 = hideTie(p11, p00, m.orientA);
@@ -78,15 +91,15 @@ Micropolygon hideLoadMicropolygon(uint v00) {
 // and which one it is (0: A, 1: B).
 bool hideCoverTriangle(Micropolygon m, vec2 p, out vec4 w, out uint triangle) {
   // Both triangles are evaluated without branches and the covering one selected.
-  float eDiag = hideEdgeAt(m.o2, m.d2, m.sg2, p);
-  float a0 = hideEdgeAt(m.o0, m.d0, m.sg0, p), a1 = hideEdgeAt(m.o1, m.d1, m.sg1, p);
-  float a2 = -eDiag;
-  bool inA = m.keepA && hideInside(a0, m.orientA, m.tieA0) &&
-             hideInside(a1, m.orientA, m.tieA1) && hideInside(a2, m.orientA, m.tieA2);
-  float b0 = eDiag, b1 = hideEdgeAt(m.o3, m.d3, m.sg3, p);
-  float b2 = hideEdgeAt(m.o4, m.d4, m.sg4, p);
-  bool inB = m.keepB && hideInside(b0, m.orientB, m.tieB0) &&
-             hideInside(b1, m.orientB, m.tieB1) && hideInside(b2, m.orientB, m.tieB2);
+  float rDiag = hideEdgeRawAt(m.o2, m.d2, p);
+  float a0 = m.sA0 * hideEdgeRawAt(m.o0, m.d0, p), a1 = m.sA1 * hideEdgeRawAt(m.o1, m.d1, p);
+  float a2 = m.sA2 * rDiag;
+  bool inA = m.keepA && hideInside(a0, m.tieA0) && hideInside(a1, m.tieA1) &&
+             hideInside(a2, m.tieA2);
+  float b0 = m.sB0 * rDiag, b1 = m.sB1 * hideEdgeRawAt(m.o3, m.d3, p);
+  float b2 = m.sB2 * hideEdgeRawAt(m.o4, m.d4, p);
+  bool inB = m.keepB && hideInside(b0, m.tieB0) && hideInside(b1, m.tieB1) &&
+             hideInside(b2, m.tieB2);
   w = inA ? vec4(a1, a2, 0.0, a0) * m.invA : inB ? vec4(b1, 0.0, b0, b2) * m.invB : vec4(0.0);
   triangle = inA ? 0u : 1u;
   return inA || inB;
