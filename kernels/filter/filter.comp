@@ -80,9 +80,9 @@ float filterWeight(float x, float y) {
   float r2 = x * x + y * y, r = sqrt(r2);
   return r >= 2.0 ? 0.0 : r < 1.0 ? (3.0 * r * r2 - 5.0 * r2 + 2.0) : (-r * r2 + 5.0 * r2 - 8.0 * r + 4.0);
 #elif FILTER == 3
-  x *= 2.0 / pc.xwidth;
-  y *= 2.0 / pc.ywidth;
-  return exp(-2.0 * (x * x + y * y));
+  // exp(-2 ((2x / xwidth)^2 + (2y / ywidth)^2)) as one exp2 of a per-frame quadratic form.
+  const float k = -8.0 * 1.4426950408889634;  // -2 * 4 * log2(e)
+  return exp2((k / (pc.xwidth * pc.xwidth)) * (x * x) + (k / (pc.ywidth * pc.ywidth)) * (y * y));
 #elif FILTER == 4
   return sinc1(x, pc.xwidth) * sinc1(y, pc.ywidth);
 #elif FILTER == 5
