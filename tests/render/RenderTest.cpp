@@ -402,9 +402,8 @@ TEST_F(GpuTest, PlasticWithPointAndSpotLightsMatchesSpecFormulas) {
 // whose red ramps linearly across the frame (Cs = u), big micropolygons (ShadingRate 16), a
 // 1x1 box filter: "smooth" pixels are the ramp at their centres; "constant" pixels inside one
 // micropolygon all have its corners' mean, the ramp at its centre.
-std::string rampScene(const std::string& interpolation, const std::string& extra = "") {
-  // 64 x 16 pixels over x in [-2, 2]: the patch covers x in [-1.5, 1.5] = pixels [8, 56).
-  return R"(
+// 64 x 16 pixels over x in [-2, 2], y in [-0.5, 0.5], a "constant" surface.
+const char* const kRampHeader = R"(
     Format 64 16 1
     Projection "orthographic"
     ScreenWindow -2 2 -0.5 0.5
@@ -413,8 +412,12 @@ std::string rampScene(const std::string& interpolation, const std::string& extra
     ShadingRate 16
     Translate 0 0 5
     WorldBegin
-      Surface "constant")" +
-         (interpolation.empty() ? "" : "\n      ShadingInterpolation \"" + interpolation + "\"") +
+      Surface "constant"
+)";
+std::string rampScene(const std::string& interpolation, const std::string& extra = "") {
+  // The patch covers x in [-1.5, 1.5] = pixels [8, 56).
+  return kRampHeader +
+         (interpolation.empty() ? "" : "      ShadingInterpolation \"" + interpolation + "\"") +
          R"(
       Patch "bilinear" "P" [-1.5 1 0  1.5 1 0  -1.5 -1 0  1.5 -1 0]
                        "Cs" [0 0 0  1 0 0  0 0 0  1 0 0]
@@ -480,17 +483,7 @@ TEST_F(GpuTest, ConstantShadingGivesEachMicropolygonTheMeanOfItsCorners) {
 // One frame with constant and smooth opaque grids (the smooth raster, the filter's mixed colour
 // source) gives each patch exactly the pixels it gets alone (by-name and own colours).
 TEST_F(GpuTest, ConstantAndSmoothGridsInOneFrameMatchTheirSeparateRenders) {
-  const std::string header = R"(
-    Format 64 16 1
-    Projection "orthographic"
-    ScreenWindow -2 2 -0.5 0.5
-    PixelSamples 4 4
-    PixelFilter "box" 1 1
-    ShadingRate 16
-    Translate 0 0 5
-    WorldBegin
-      Surface "constant"
-  )";
+  const std::string header = kRampHeader;
   const std::string left = R"(AttributeBegin ShadingInterpolation "constant"
       Patch "bilinear" "P" [-1.9 1 0  -0.1 1 0  -1.9 -1 0  -0.1 -1 0] "Cs" [0 0 1  1 0 1  0 0 1  1 0 1]
       AttributeEnd
