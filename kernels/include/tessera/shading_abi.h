@@ -57,8 +57,9 @@
  *   - Reads rows P, NG, DPDU, DPDV, U, V, DU, DV, S, T, CS, OS, and N when
  *     TSL_GRID_HAS_N is set (else N = Ng); Cs and Os from params[grid.constants] instead where
  *     TSL_GRID_CS_CONSTANT / TSL_GRID_OS_CONSTANT is set. dPdtime is zero (no grid moves yet:
- *     motion blur renders at shutter open), so its row is not read. Ng as stored is dPdu x dPdv; the kernel negates it
- *     (and the N derived from it, and calculatenormal()) when TSL_GRID_FLIP_NORMALS is set.
+ *     motion blur renders at shutter open), so its row is not read. Ng as stored is
+ *     dPdu x dPdv; the kernel negates it (and the N derived from it, and calculatenormal())
+ *     when TSL_GRID_FLIP_NORMALS is set.
  *     E = (0,0,0), I = P - E, Ci = Cs and Oi = Os on entry to the surface.
  *   - Order: displacement, surface (its illuminance loops, diffuse(), specular() ... call
  *     the grid's lights), atmosphere; a shader whose parameter-block offset is TSL_NONE is
