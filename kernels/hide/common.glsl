@@ -91,18 +91,15 @@ float hideDepthFromKey(uint k) {
 uint hideGroupIndex() { return gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x; }
 
 // Raster-space edge function of the directed edge a -> b at p: positive when p lies on the
-// side where cross2d(b - a, p - a) > 0 (x right, y down). Evaluated with the edge's
-// endpoints in a canonical (lexicographic) order and negated when needed, so the two
-// micropolygons that share an edge compute bitwise opposite values: a sample on a shared edge
-// is never missed by both (no pinholes) nor counted by both. `precise` stops the compiler
-// from contracting the two products differently in different places.
+// side where cross2d(b - a, p - a) > 0 (x right, y down). The coverage test evaluates it with
+// the edge's endpoints in a canonical (lexicographic) order and negates where needed
+// (micropolygon.glsl, hideSetupEdge), so the two micropolygons that share an edge compute
+// bitwise opposite values: a sample on a shared edge is never missed by both (no pinholes)
+// nor counted by both. `precise` stops the compiler from contracting the two products
+// differently in different places.
 float hideEdgeRaw(vec2 a, vec2 b, vec2 p) {
   precise float r = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
   return r;
-}
-float hideEdge(vec2 a, vec2 b, vec2 p) {
-  bool swapped = b.x < a.x || (b.x == a.x && b.y < a.y);
-  return swapped ? -hideEdgeRaw(b, a, p) : hideEdgeRaw(a, b, p);
 }
 float hideArea(vec2 a, vec2 b, vec2 c) {
   precise float r = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
@@ -112,10 +109,6 @@ float hideArea(vec2 a, vec2 b, vec2 c) {
 // lying in the direction (-1, -eps) from it, i.e. as if it were nudged left (and a hair up).
 // `d` is the edge direction with the triangle's interior on its positive side.
 bool hideTieInside(vec2 d) { return d.y > 0.0 || (d.y == 0.0 && d.x < 0.0); }
-bool hideInsideEdge(float e, vec2 a, vec2 b, float orient) {
-  return orient > 0.0 ? (e > 0.0 || (e == 0.0 && hideTieInside(b - a)))
-                      : (e < 0.0 || (e == 0.0 && hideTieInside(a - b)));
-}
 
 // Which of the two triangles of a micropolygon are kept: triangle A = (v00, v10, v11),
 // triangle B = (v00, v11, v01). A triangle faces the camera when its raster-space area (in

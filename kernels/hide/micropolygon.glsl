@@ -34,7 +34,7 @@ void hideSetupEdge(vec2 a, vec2 b, out vec2 o, out vec2 d, out float sg) {
 }
 
 // Value at p of an edge set up by hideSetupEdge, in its canonical direction (times sg: in the
-// edge's own direction, see hideEdge).
+// edge's own direction, hideEdgeRaw of common.glsl).
 float hideEdgeRawAt(vec2 o, vec2 d, vec2 p) {
   precise float r = d.x * (p.y - o.y) - d.y * (p.x - o.x);
   return r;

@@ -20,9 +20,6 @@ namespace {
 constexpr uint32_t kPoolVerts = TSL_MAX_GRID_POINTS;  // vertex slots per pooled grid
 // Bytes per vertex in each of the three pool buffers (kernels/hide/common.glsl).
 constexpr size_t kVertexBytes[3] = {16, 16, 4};
-// Per sample of a band: the 64-bit opaque depth key (raster.comp; its high word is the
-// sample's output depth after sample.comp), and a vec4 colour unless every colour of the frame
-// comes by name (kColourByName).
 // Variants of the filter's colour source (filter.comp COLOUR_SOURCE).
 enum ColourSource : uint32_t { kOwnColour = 0, kColourByName = 1, kColourMixed = 2 };
 
@@ -266,7 +263,9 @@ class HiderImpl final : public Hider {
     const ColourSource colourSource = constantOpaque == 0       ? kOwnColour
                                       : !smoothRaster && !lists ? kColourByName
                                                                 : kColourMixed;
-    // Frames whose colours all come by name keep no per-sample colours: 8 bytes a sample.
+    // Per sample of a band: the 64-bit opaque depth key (raster.comp; its high word is the
+    // sample's output depth after sample.comp) and a vec4 colour, except in frames whose
+    // colours all come by name: 8 bytes a sample.
     const uint64_t colourBytes = colourSource == kColourByName ? 0 : 16;
     const uint64_t sampleBytes = 8 + colourBytes, bindingBytes = std::max<uint64_t>(8, colourBytes);
 
@@ -329,9 +328,11 @@ class HiderImpl final : public Hider {
     vk::Buffer pixelFlags = ctx_.createBuffer(regionPixels * 4, "hider.pixelFlags");
     const uint64_t maxBandPixels = maxBandSamples / spp;
     const uint32_t maskWords = (spp + 31) / 32;
-    vk::Buffer contested = ctx_.createBuffer(maxBandPixels * maskWords * 4, "hider.contested");
-    vk::Buffer contestList =
-        ctx_.createBuffer((maxBandPixels * maskWords + 4) * 4, "hider.contestList");
+    // Contested samples exist only with the smooth raster (a bound placeholder otherwise).
+    const uint64_t contestWords = smoothRaster ? maxBandPixels * maskWords : 0;
+    vk::Buffer contested =
+        ctx_.createBuffer(std::max<uint64_t>(contestWords, 1) * 4, "hider.contested");
+    vk::Buffer contestList = ctx_.createBuffer((contestWords + 4) * 4, "hider.contestList");
     // The filter writes every output pixel, into the image's own arrays where the device can
     // import them (no download, and no second frame-sized array to touch).
     vk::Buffer outColor = outputBuffer(image.rgba, pixels * 4, "hider.outColor");

@@ -473,8 +473,9 @@ TEST_F(GpuTest, ConstantShadingGivesEachMicropolygonTheMeanOfItsCorners) {
         if (b == a) continue;
         double k = r.at(a, y, 0) * n - 0.5;
         EXPECT_NEAR(k, std::round(k), 1e-3) << "run " << a << ".." << b << " row " << y;
-        // ... and it is the micropolygon around the run: the ramp at the run's centre.
-        EXPECT_NEAR(r.at(a, y, 0), rampAt(a) + (b - a) / 96.0, 1.0 / n) << a << ".." << b;
+        // ... and it is the micropolygon around the run (not a neighbour, 1/n away): the run
+        // lies inside it, so its centre is within half a micropolygon of the run's centre.
+        EXPECT_NEAR(r.at(a, y, 0), rampAt(a) + (b - a) / 96.0, 0.5 / n) << a << ".." << b;
       }
     }
   }
@@ -516,6 +517,8 @@ TEST_F(GpuTest, TransparentConstantQuadCompositesOverTheConstantColourBehindIt) 
   int checked = 0;
   for (int y = 0; y < 16; ++y)
     for (int x = 18; x < 46; ++x) {  // inside the quad (x in [-1, 1]: pixels [16, 48))
+      // What is behind is the constant ramp (within a micropolygon, 4 pixels, of the ramp).
+      ASSERT_NEAR(behind.at(x, y, 0), rampAt(x), 4.0 / 48) << x << "," << y;
       EXPECT_NEAR(both.at(x, y, 0), 0.5 * behind.at(x, y, 0), 1e-5) << x << "," << y;
       EXPECT_NEAR(both.at(x, y, 1), 0.5, 1e-5) << x << "," << y;
       EXPECT_NEAR(both.at(x, y, 3), 1.0, 1e-5) << x << "," << y;
