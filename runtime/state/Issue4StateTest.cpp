@@ -173,9 +173,8 @@ TEST(Objects, Errors) {
   EXPECT_TRUE(r.said("ObjectBegin inside the definition"));
 }
 
-// ---- Detail ----
+// ---- ShadingInterpolation ----
 
-// Orthographic 100x100 image over screen [-1,1]^2: a bound of side s covers (50 s)^2 pixels.
 TEST(ShadingInterpolation, UnknownTypeIsAnErrorAndLeavesTheAttribute) {
   Parsed r(
       "WorldBegin ShadingInterpolation \"smooth\" ShadingInterpolation \"phong\" "
@@ -186,6 +185,9 @@ TEST(ShadingInterpolation, UnknownTypeIsAnErrorAndLeavesTheAttribute) {
   EXPECT_TRUE(r.world().geometry[0].attributes->smoothShading);
 }
 
+// ---- Detail ----
+
+// Orthographic 100x100 image over screen [-1,1]^2: a bound of side s covers (50 s)^2 pixels.
 TEST(Detail, RangesSelectByRasterArea) {
   std::string scene =
       "Format 100 100 1 Projection \"orthographic\" WorldBegin "
