@@ -89,7 +89,8 @@ double filtered(const std::function<double(double, double)>& f, double cx, doubl
 // Test 1: matte + distantlight: Kd * Cs * intensity * N.L in the interior within 1%. Shaded
 // "smooth", every interior pixel; with the RISpec default "constant" (each micropolygon flat,
 // its corners' mean), the criterion (at least 20 interior pixels within 1%) and every
-// interior pixel within the faceting error of one-pixel micropolygons (2.5%; 1.7% measured).
+// interior pixel within the faceting error of one-pixel micropolygons (2.5%; 1.7% measured),
+// and at least 98% of them within 1%.
 TEST_F(GpuTest, MatteSphereUnderDistantLightIsLambertian) {
   for (const char* interpolation : {"smooth", "constant"}) {
     SCOPED_TRACE(interpolation);
@@ -146,6 +147,8 @@ TEST_F(GpuTest, MatteSphereUnderDistantLightIsLambertian) {
       }
     EXPECT_GE(checked, 20);
     EXPECT_GE(within1, 20);
+    // Faceting leaves only a few pixels beyond 1% (10 of 1949 measured), not a region.
+    EXPECT_GE(within1, 0.98 * checked);
     RecordProperty(std::string(interpolation) + "_worst_relative_error", std::to_string(worst));
     RecordProperty(std::string(interpolation) + "_within_1_percent",
                    std::to_string(within1) + " of " + std::to_string(checked));
