@@ -272,24 +272,36 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
     float x = q.one * v + (q.dither != 0 ? q.dither * ditherNoise(seedv, pixel, ch) : 0.0f);
     return std::clamp(std::round(x), q.min, q.max);
   };
+  // Empty pixels (RGBA all zero: most of a frame around a lone object) quantize to one value
+  // whatever the dither noise (in [-1, 1)) when it cannot round 0 away from it: |dither| <
+  // 0.5 rounds to 0, and dither 0.5 (the default) reaches -0.5 at most, which rounds to -1 and
+  // clamps to a non-negative min like 0 does. Exposure keeps 0 at 0 (pow(0, 1/gamma)).
+  const bool emptyConstant = colorQ.one != 0 && (std::abs(colorQ.dither) < 0.5f ||
+                                                 (colorQ.dither == 0.5f && colorQ.min >= 0));
+  const float emptyValue = std::clamp(0.0f, colorQ.min, colorQ.max);
   // One pass over pixels (not samples): exposure, then quantize, per channel, straight into
   // the file's type for 8 bits (a float copy of a 1080p image is 33 MB of fresh memory).
   auto fillRange = [&](auto* dst, size_t p0, size_t p1) {
     using T = std::remove_pointer_t<decltype(dst)>;
+    const size_t colourChannels = (r ? 3 : 0) + (a ? 1 : 0);
     for (size_t p = p0; p < p1; ++p) {
       T* o = dst + p * nc;
       const float* c = &image.rgba[p * 4];
       uint32_t pid = uint32_t(p);
       size_t k = 0;
-      if (r) {
+      if (emptyConstant && c[0] == 0.0f && c[1] == 0.0f && c[2] == 0.0f && c[3] == 0.0f) {
+        for (; k < colourChannels; ++k) o[k] = T(emptyValue);
+      } else if (r) {
         for (int i = 0; i < 3; ++i) {
           float v = c[i];
           if (exposure) v = std::pow(std::max(0.0f, gain * v), invGamma);
           o[k] = T(quant(v, colorQ, seed, pid, uint32_t(i)));
           ++k;
         }
+        if (a) o[k++] = T(quant(c[3], colorQ, seed, pid, 3));
+      } else if (a) {
+        o[k++] = T(quant(c[3], colorQ, seed, pid, 3));
       }
-      if (a) o[k++] = T(quant(c[3], colorQ, seed, pid, 3));
       if (z) {
         float d = image.z[p];
         o[k++] =

@@ -39,11 +39,31 @@ constexpr int kDeflateLevel = 4;
 // (TIFF predictor 2, in the machine's byte order, which is the file's), then one zlib stream
 // (COMPRESSION_ADOBE_DEFLATE). libtiff encodes strips one after the other on one core: 40-50
 // ms of a 1080p frame's display.
+// The difference of a row is written beside its source (no copy of the strip, and a loop the
+// compiler vectorises: an in-place backward loop is neither), with the channel count a
+// constant of the loop for the common counts.
+template <class T, int C>
+void differenceRow(const T* src, T* dst, size_t rowSamples, int channels) {
+  const size_t c = C > 0 ? size_t(C) : size_t(channels);
+  for (size_t i = 0; i < c && i < rowSamples; ++i) dst[i] = src[i];
+  for (size_t i = c; i < rowSamples; ++i) dst[i] = T(src[i] - src[i - c]);
+}
 template <class T>
-void differenceRows(unsigned char* strip, uint32_t rows, size_t rowSamples, int channels) {
+void differenceRows(const unsigned char* src, unsigned char* dst, uint32_t rows, size_t rowSamples,
+                    int channels) {
   for (uint32_t r = 0; r < rows; ++r) {
-    T* p = reinterpret_cast<T*>(strip) + r * rowSamples;
-    for (size_t i = rowSamples; i-- > size_t(channels);) p[i] = T(p[i] - p[i - size_t(channels)]);
+    const T* s = reinterpret_cast<const T*>(src) + r * rowSamples;
+    T* d = reinterpret_cast<T*>(dst) + r * rowSamples;
+    switch (channels) {
+      case 3:
+        differenceRow<T, 3>(s, d, rowSamples, channels);
+        break;
+      case 4:
+        differenceRow<T, 4>(s, d, rowSamples, channels);
+        break;
+      default:
+        differenceRow<T, 0>(s, d, rowSamples, channels);
+    }
   }
 }
 
@@ -58,19 +78,21 @@ bool writeIntegerStrips(TIFF* tif, const unsigned char* src, size_t rowBytes, ui
       for (uint32_t s = first; s < strips; s += step) failed[s] = 1;
       return;
     }
-    std::vector<unsigned char> rows;
+    // Scratch reused strip after strip; each strip keeps only its compressed bytes (a
+    // worst-case-sized buffer per strip was 8 MB of fresh pages at 1080p).
+    const size_t stripBytes = size_t(std::min(rowsPerStrip, height)) * rowBytes;
+    std::vector<unsigned char> rows(stripBytes);
+    std::vector<unsigned char> out(libdeflate_zlib_compress_bound(c, stripBytes));
     for (uint32_t s = first; s < strips; s += step) {
       const uint32_t y = s * rowsPerStrip, h = std::min(rowsPerStrip, height - y);
-      rows.assign(src + y * rowBytes, src + (y + h) * rowBytes);
       const size_t rowSamples = rowBytes / size_t(bits / 8);
       if (bits == 8)
-        differenceRows<uint8_t>(rows.data(), h, rowSamples, channels);
+        differenceRows<uint8_t>(src + y * rowBytes, rows.data(), h, rowSamples, channels);
       else
-        differenceRows<uint16_t>(rows.data(), h, rowSamples, channels);
-      encoded[s].resize(libdeflate_zlib_compress_bound(c, rows.size()));
-      size_t n = libdeflate_zlib_compress(c, rows.data(), rows.size(), encoded[s].data(),
-                                          encoded[s].size());
-      encoded[s].resize(n);
+        differenceRows<uint16_t>(src + y * rowBytes, rows.data(), h, rowSamples, channels);
+      size_t n =
+          libdeflate_zlib_compress(c, rows.data(), size_t(h) * rowBytes, out.data(), out.size());
+      encoded[s].assign(out.begin(), out.begin() + std::ptrdiff_t(n));
       failed[s] = n == 0;
     }
     libdeflate_free_compressor(c);

@@ -7,6 +7,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <random>
 
@@ -119,27 +120,86 @@ TEST_F(DisplayTest, LargeImagesQuantizeEveryPixelAcrossThreads) {
 
 // The tiff module encodes integer strips itself (predictor and deflate on several threads,
 // raw strips to libtiff): an image of several strips reads back exactly, at 8 and 16 bits.
+// (Modes of 4, 3 and 1 channels: the predictor has a loop of its own for 3 and 4.)
 TEST_F(DisplayTest, TiffIntegerStripsOfSeveralThreadsReadBackExactly) {
   hider::Image im = gradient(301, 203);  // 4 strips of 64 rows, the last one short
-  for (float one : {255.0f, 65535.0f}) {
+  for (const char* mode : {"rgba", "rgb", "a"})
+    for (float one : {255.0f, 65535.0f}) {
+      SCOPED_TRACE(std::string(mode) + " " + std::to_string(int(one)));
+      const int channels = int(std::strlen(mode));
+      DisplaySpec spec;
+      spec.name = (dir_ / ("strips" + std::to_string(int(one)) + mode + ".tif")).string();
+      spec.type = "tiff";
+      spec.mode = mode;
+      spec.colorQuantize = Quantize{one, 0, one, 0.5f};
+      PixelData expected = prepare(im, spec);
+      writeDisplay(im, spec);
+      Read r = read(spec.name);
+      ASSERT_EQ(r.spec.width, 301);
+      ASSERT_EQ(r.spec.height, 203);
+      ASSERT_EQ(r.spec.nchannels, channels);
+      EXPECT_EQ(r.spec.format, one == 255.0f ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16);
+      ASSERT_EQ(r.pixels.size(), size_t(301) * 203 * channels);
+      for (size_t i = 0; i < r.pixels.size(); ++i) {
+        float want = one == 255.0f ? float(expected.bytes[i]) : expected.values[i];
+        ASSERT_EQ(std::lround(r.pixels[i] * one), std::lround(want)) << i;
+      }
+    }
+}
+
+// Empty pixels (RGBA exactly 0) quantize to one value without the dither noise where the noise
+// (amplitude d, in [-d, d)) cannot round 0 away from it; elsewhere they get their noise like
+// every other pixel.
+TEST_F(DisplayTest, EmptyPixelsQuantizeToTheirValueWhateverTheNoise) {
+  hider::Image im = gradient(700, 401);  // column 0 is empty; blank every other row too
+  for (int y = 0; y < 401; y += 2)
+    for (int x = 0; x < 700; ++x)
+      for (int c = 0; c < 4; ++c) im.rgba[(size_t(y) * 700 + x) * 4 + c] = 0.0f;
+  auto empty = [&](size_t p) {
+    const float* c = &im.rgba[p * 4];
+    return c[0] == 0.0f && c[1] == 0.0f && c[2] == 0.0f && c[3] == 0.0f;
+  };
+  struct Case {
+    Quantize q;
+    Exposure e;
+    float value;  // round(d * noise) clamped to [min, max], for every noise in [-1, 1)
+  };
+  for (const Case& k :
+       {Case{{255, 0, 255, 0.5f}, {1, 1}, 0.0f}, Case{{255, -10, 255, 0.45f}, {1, 1}, 0.0f},
+        Case{{255, 3, 255, 0.5f}, {1, 1}, 3.0f}, Case{{255, 0, 255, 0.5f}, {2.0f, 2.2f}, 0.0f},
+        Case{{65535, 0, 65535, 0.5f}, {1, 1}, 0.0f}}) {
+    SCOPED_TRACE(std::to_string(k.q.one) + " " + std::to_string(k.q.min) + " " +
+                 std::to_string(k.q.dither));
     DisplaySpec spec;
-    spec.name = (dir_ / ("strips" + std::to_string(int(one)) + ".tif")).string();
-    spec.type = "tiff";
     spec.mode = "rgba";
-    spec.colorQuantize = Quantize{one, 0, one, 0.5f};
-    PixelData expected = prepare(im, spec);
-    writeDisplay(im, spec);
-    Read r = read(spec.name);
-    ASSERT_EQ(r.spec.width, 301);
-    ASSERT_EQ(r.spec.height, 203);
-    ASSERT_EQ(r.spec.nchannels, 4);
-    EXPECT_EQ(r.spec.format, one == 255.0f ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16);
-    ASSERT_EQ(r.pixels.size(), size_t(301) * 203 * 4);
-    for (size_t i = 0; i < r.pixels.size(); ++i) {
-      float want = one == 255.0f ? float(expected.bytes[i]) : expected.values[i];
-      ASSERT_EQ(std::lround(r.pixels[i] * one), std::lround(want)) << one << " " << i;
+    spec.colorQuantize = k.q;
+    spec.exposure = k.e;
+    PixelData d = prepare(im, spec);
+    size_t checked = 0;
+    for (size_t p = 0; p < size_t(700) * 401; ++p) {
+      if (!empty(p)) continue;
+      for (size_t c = 0; c < 4; ++c) {
+        float got = d.bits == 8 ? float(d.bytes[p * 4 + c]) : d.values[p * 4 + c];
+        ASSERT_EQ(got, k.value) << p << " " << c;
+      }
+      ++checked;
+    }
+    EXPECT_GT(checked, size_t(100000));
+  }
+  // Dither 0.8 can round 0 up to 1: empty pixels are dithered, some to 1, none beyond.
+  DisplaySpec spec;
+  spec.mode = "rgba";
+  spec.colorQuantize = Quantize{255, 0, 255, 0.8f};
+  PixelData d = prepare(im, spec);
+  size_t ones = 0;
+  for (size_t p = 0; p < size_t(700) * 401; ++p) {
+    if (!empty(p)) continue;
+    for (size_t c = 0; c < 4; ++c) {
+      ASSERT_LE(d.bytes[p * 4 + c], 1) << p;
+      ones += d.bytes[p * 4 + c] == 1;
     }
   }
+  EXPECT_GT(ones, size_t(10000));
 }
 
 TEST_F(DisplayTest, PngDefaultDitherStaysWithinHalfAStep) {
