@@ -22,7 +22,7 @@ layout(binding = 0) uniform samplerBuffer sampleColor;
 layout(binding = 1) uniform usamplerBuffer keys;
 layout(std430, binding = 2) writeonly buffer OutColor { vec4 outColor[]; };
 layout(std430, binding = 3) writeonly buffer OutDepth { float outDepth[]; };
-layout(binding = 4) uniform usamplerBuffer pixelFlags;  // resolve.comp
+layout(binding = 4) uniform usamplerBuffer tileFlags;  // occupancy tiles (setup.comp)
 layout(binding = 5) uniform samplerBuffer mpColour;     // RGBA32F (setup.comp)
 
 vec4 sampleColourAt(uint at) {
@@ -49,6 +49,7 @@ layout(push_constant) uniform Push {
   uint xs, ys, seed;
   float xwidth, ywidth;
   uint jitter;
+  uint outputZeroed;  // outColor holds zeros: empty blocks need not write it
 } pc;
 
 const float PI = 3.14159265358979;
@@ -121,11 +122,22 @@ void main() {
   // the region and to the band's sample rows (only an output outside the image reaches out).
   int qx0 = col0 - int(pc.mx), qx1 = min(col0 + int(BX) - 1 + int(pc.mx), int(pc.rw) - 1);
   int qy0 = row0 - int(pc.my), qy1 = min(row0 + int(BY) - 1 + int(pc.my), int(sampleRow1) - 1);
-  // No hit and no transparent candidate in the footprint: the pixels are empty without
-  // reading their samples.
+  // No micropolygon reaches the footprint's occupancy tiles: the pixels are empty without
+  // reading their samples (nor, where outColor holds zeros already, writing their colour).
+  // The host clears the samples of every tile, so reading those of a tile without
+  // micropolygons would give the same empty result.
   uint candidates = 0u;
-  for (int qy = qy0; qy <= qy1; ++qy)
-    for (int qx = qx0; qx <= qx1; ++qx) candidates |= texelFetch(pixelFlags, int(uint(qy) * pc.rw + uint(qx))).x;
+  const uint tilesX = (pc.rw + HIDE_TILE - 1u) / HIDE_TILE;
+  for (uint ty = uint(qy0) / HIDE_TILE; ty <= uint(qy1) / HIDE_TILE; ++ty)
+    for (uint tx = uint(qx0) / HIDE_TILE; tx <= uint(qx1) / HIDE_TILE; ++tx)
+      candidates |= texelFetch(tileFlags, int(ty * tilesX + tx)).x;
+  if (candidates == 0u && pc.outputZeroed != 0u) {
+#if DEPTH
+    for (uint k = 0u; k < BN; ++k)
+      if (outValid[k]) outDepth[(oy0 + k / BX) * pc.outW + ox0 + k % BX] = uintBitsToFloat(0x7F800000u);
+#endif
+    return;
+  }
   vec4 sum[BN];
   float wsum[BN];
   for (uint k = 0u; k < BN; ++k) {

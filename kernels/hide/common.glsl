@@ -11,6 +11,10 @@
 #include "include/tessera/shading_abi.h"
 
 #define HIDE_POOL_VERTS 256u
+// Occupancy tiles (setup.comp marks the tiles of the sampling region that some kept
+// micropolygon's pixel rectangle reaches; the filter skips blocks whose footprint reaches none):
+// HIDE_TILE x HIDE_TILE pixels, row-major over the region, ceil(width / HIDE_TILE) a row.
+#define HIDE_TILE 4u
 #define HIDE_INVALID 0xFFFFFFFFu
 // A layer with opacity at least this in every channel is opaque (hides what is behind).
 #define HIDE_OPAQUE 0.9999

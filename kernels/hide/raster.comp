@@ -7,14 +7,14 @@
 // nearest hit per sample with a 64-bit atomicMin of (depth key << 32 | micropolygon name << 1
 // | triangle) (common.glsl).
 // The first micropolygon to hit a sample (atomicMin returned "empty") writes its colour
-// (Gouraud over the covering triangle) and flags the pixel for the filter; a later hit that
+// (Gouraud over the covering triangle); a later hit that
 // wins (replaces a nearer key) marks the sample contested (a bit per sample, words of 32),
 // contest_list.comp lists the words with bits set, and resolve.comp recomputes the contested
 // samples' colours from the final keys. A later hit that loses changes nothing. So with no overdraw
 // (closed opaque surfaces after culling) no sample is visited twice. No per-pixel candidate lists: the
 // cost is one set-up per micropolygon plus a few edge tests per covered stratum.
 // SMOOTH_RASTER 0 (no smooth-shaded opaque micropolygon in the frame): the loop only keeps
-// the nearest key and flags the pixel; colours come by the key's name (mpColour, setup.comp),
+// the nearest key; colours come by the key's name (mpColour, setup.comp),
 // so nothing is contested. SMOOTH_RASTER 1: as above for "constant" micropolygons, and smooth
 // ones set HIDE_KEY_OWN_COLOUR in their keys and store their colour on a first hit.
 // Defines from the host: XS, YS (PixelSamples), SPP = XS * YS, SMOOTH_RASTER.
@@ -29,13 +29,12 @@ layout(binding = 4) uniform usamplerBuffer rects;  // RG32UI (setup.comp)
 layout(std430, binding = 5) buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
 layout(std430, binding = 7) writeonly buffer SampleColor { vec4 sampleColor[]; };
-layout(std430, binding = 8) writeonly buffer PixelFlags { uint pixelFlags[]; };  // region
 // Contested sample bits: word pixInBand * MASK_WORDS + s / 32, bit s % 32.
-layout(std430, binding = 9) buffer Contested { uint contested[]; };
+layout(std430, binding = 8) buffer Contested { uint contested[]; };
 // band_bin.comp: the slots touching each band (workgroup g runs slot bandSlots[band *
 // numSlots + g]), and their count per band.
-layout(binding = 10) uniform usamplerBuffer bandSlots;  // R32UI
-layout(binding = 11) uniform usamplerBuffer bandInfo;   // RGBA32UI
+layout(binding = 9) uniform usamplerBuffer bandSlots;  // R32UI
+layout(binding = 10) uniform usamplerBuffer bandInfo;  // RGBA32UI
 
 #include "hide/micropolygon.glsl"
 
@@ -163,18 +162,17 @@ void main() {
         ++hits;
         uint pixInBand = (y - pc.row0) * pc.rw + x;
         uint64_t mine = (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle | own);
-        uint64_t previous = atomicMin(keys[pixInBand * SPP + s], mine);
 #if SMOOTH_RASTER
+        uint64_t previous = atomicMin(keys[pixInBand * SPP + s], mine);
         if (previous == ~uint64_t(0)) {
           if (own != 0u)
             sampleColor[pixInBand * SPP + s] =
                 vec4(wts.x * c00 + wts.y * c10 + wts.z * c01 + wts.w * c11, 1.0);
-          pixelFlags[y * pc.rw + x] = 1u;
         } else if (mine < previous) {
           atomicOr(contested[pixInBand * MASK_WORDS + s / 32u], 1u << (s % 32u));
         }
 #else
-        if (previous == ~uint64_t(0)) pixelFlags[y * pc.rw + x] = 1u;
+        atomicMin(keys[pixInBand * SPP + s], mine);
 #endif
       }
     }

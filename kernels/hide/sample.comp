@@ -26,9 +26,8 @@ layout(std430, binding = 5) readonly buffer Entries { uint entries[]; };
 layout(std430, binding = 6) buffer SampleColor { vec4 sampleColor[]; };
 layout(std430, binding = 7) buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 8) buffer Stats { uint stats[]; };
-layout(std430, binding = 9) writeonly buffer PixelFlags { uint pixelFlags[]; };  // for the filter
 // The constant colours of "constant" micropolygons (setup.comp), for the raster's winner.
-layout(binding = 10) uniform samplerBuffer mpColour;  // RGBA32F
+layout(binding = 9) uniform samplerBuffer mpColour;  // RGBA32F
 
 #include "hide/micropolygon.glsl"
 
@@ -77,7 +76,6 @@ void main() {
   if (valid) {
     uint pix = (pc.row0 + pixInBand / pc.rw) * pc.rw + pixInBand % pc.rw;
     valid = offsets[pix + 1u] != offsets[pix];
-    if (valid && s == 0u) pixelFlags[pix] = 1u;
   }
   if (valid) {
     uint row = pc.row0 + pixInBand / pc.rw, col = pixInBand % pc.rw;

@@ -6,7 +6,8 @@
 // of their rectangle, for the per-pixel candidate lists of the layered compositor (prefix
 // sum, then scatter.comp). Records the constant colour of each kept micropolygon (mpColour)
 // and counts the smooth opaque ones (stats[5]: the host then picks the raster and filter
-// variants). One invocation per micropolygon slot.
+// variants), and marks the occupancy tiles (common.glsl) its rectangle reaches. One invocation
+// per micropolygon slot.
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "include/tessera/shading_abi.h"
 #include "hide/common.glsl"
@@ -21,6 +22,7 @@ layout(std430, binding = 7) writeonly buffer SlotRows { uvec2 slotRows[]; };
 // Per micropolygon (indexed like rects): the colour of a "constant" one, the mean of its
 // corners' Ci with alpha 1, which the filter and the compositor fetch by the sample key's name.
 layout(std430, binding = 8) writeonly buffer MpColour { vec4 mpColour[]; };
+layout(std430, binding = 9) writeonly buffer TileFlags { uint tileFlags[]; };
 
 #include "hide/micropolygon.glsl"
 
@@ -60,6 +62,7 @@ void main() {
   // shared-memory atomic is a loop over the lanes, taken or not (five of them were most of
   // this pass).
   uint visible = 0u, transparentCount = 0u, smoothCount = 0u, row0 = HIDE_INVALID, row1 = 0u;
+  uvec2 tileLo = uvec2(0xFFFFu), tileHi = uvec2(0u);  // occupancy tiles of the rectangle
   if (live) {
     vec3 p00 = hideVerts0(v00).xyz, p10 = hideVerts0(v00 + 1u).xyz;
     vec3 p01 = hideVerts0(v00 + nu).xyz, p11 = hideVerts0(v00 + nu + 1u).xyz;
@@ -84,6 +87,8 @@ void main() {
         for (uint y = l.y; y <= h.y; ++y)
           for (uint x = l.x; x <= h.x; ++x) atomicAdd(counts[y * uint(pc.rw) + x], 1u);
       mpColour[v00] = vec4(hideCornerColour(v00, nu, vec4(0.25)), 1.0);
+      tileLo = l / HIDE_TILE;
+      tileHi = h / HIDE_TILE;
       visible = 1u;
       transparentCount = transparent ? 1u : 0u;
       if (!transparent) {
@@ -99,6 +104,12 @@ void main() {
   smoothCount = subgroupAdd(smoothCount);
   row0 = subgroupMin(row0);
   row1 = subgroupMax(row1);
+  // Occupancy: each kept micropolygon marks the tiles of its own rectangle (1-4 stores, lane
+  // by lane on lavapipe; a subgroup's union marked one tile a lane cost as much in reductions
+  // and marks more).
+  const uint tilesX = (uint(pc.rw) + HIDE_TILE - 1u) / HIDE_TILE;
+  for (uint ty = tileLo.y; ty <= tileHi.y; ++ty)
+    for (uint tx = tileLo.x; tx <= tileHi.x; ++tx) tileFlags[ty * tilesX + tx] = 1u;
   if (subgroupElect() && visible != 0u) {
     atomicAdd(sharedVisible, visible);
     atomicAdd(sharedTransparent, transparentCount);

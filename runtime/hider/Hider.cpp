@@ -62,13 +62,15 @@ struct FilterPush {
   int32_t rx0, ry0;
   uint32_t rw, sampleRow0, outRow0, outRows, outW, mx, my, xs, ys, seed;
   float xwidth, ywidth;
-  uint32_t jitter;
+  uint32_t jitter, outputZeroed;
 };
 
 constexpr size_t kStatsBytes = 32;
 // Output pixels per filter invocation (kernels/filter/filter.comp): each sample of the
 // block's footprint is loaded and placed once for all of them.
 constexpr uint32_t kFilterBlockX = 2, kFilterBlockY = 2;
+// Pixels per side of an occupancy tile (kernels/hide/common.glsl HIDE_TILE).
+constexpr uint32_t kTile = 4;
 
 uint32_t ceilDiv(uint64_t a, uint64_t b) {
   return uint32_t((a + b - 1) / b);
@@ -107,7 +109,7 @@ class HiderImpl final : public Hider {
         kernel(ctx_, "hide/project.comp", "", 6, sizeof(ProjectPush),
                {vk::BindingKind::Storage, vk::BindingKind::TexelR32f, vk::BindingKind::Storage,
                 vk::BindingKind::Storage, vk::BindingKind::Storage, vk::BindingKind::Storage});
-    setup_ = kernel(ctx_, "hide/setup.comp", "", 9, sizeof(SetupPush), poolKinds(9));
+    setup_ = kernel(ctx_, "hide/setup.comp", "", 10, sizeof(SetupPush), poolKinds(10));
     bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
     bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
     const int spp = opt_.xsamples * opt_.ysamples;
@@ -208,12 +210,16 @@ class HiderImpl final : public Hider {
     vk::Buffer statsBuf = ctx_.createBuffer(kStatsBytes, "hider.stats");
     vk::Buffer rowOffsets = ctx_.createBuffer((size_t(rh) + 1) * 4, "hider.rowOffsets");
     vk::Buffer slotRows = ctx_.createBuffer(size_t(numSlots) * 8, "hider.slotRows");
+    // Occupancy tiles of the region (kernels/hide/common.glsl), marked by setup.comp.
+    const uint64_t tilesX = ceilDiv(rw, kTile), tilesY = ceilDiv(rh, kTile);
+    vk::Buffer tileFlags = ctx_.createBuffer(tilesX * tilesY * 4, "hider.tileFlags");
     std::vector<vk::Buffer> scanSums;
     scanSums.reserve(8);  // recorded dispatches point at these: no reallocation
     {
       auto cmd = ctx_.begin();
       cmd->fill(offsets, 0, offsets.size(), 0);
       cmd->fill(statsBuf, 0, kStatsBytes, 0);
+      cmd->fill(tileFlags, 0, tileFlags.size(), 0);
       if (slots_ == 0) cmd->fill(gridInfo_, 0, gridInfo_.size(), 0);
       cmd->barrier();
       cmd->beginPass("hide.setup");
@@ -226,7 +232,7 @@ class HiderImpl final : public Hider {
                    slots_,
                    opt_.opaqueRaster ? 0u : 1u};
       vk::BufferRange sb[] = {verts_[0], verts_[1], verts_[2], gridInfo_, rects,
-                              offsets,   statsBuf,  slotRows,  mpColour};
+                              offsets,   statsBuf,  slotRows,  mpColour,  tileFlags};
       dispatch2D(*cmd, *setup_, sb, &sp, sizeof(sp), numSlots);
       cmd->endPass();
       ctx_.submit(*cmd);
@@ -327,7 +333,6 @@ class HiderImpl final : public Hider {
     vk::Buffer sampleColor = ctx_.createBuffer(std::max<uint64_t>(maxBandSamples * colourBytes, 16),
                                                "hider.sampleColor");
     vk::Buffer sampleKeys = ctx_.createBuffer(maxBandSamples * 8, "hider.sampleKeys");
-    vk::Buffer pixelFlags = ctx_.createBuffer(regionPixels * 4, "hider.pixelFlags");
     const uint64_t maxBandPixels = maxBandSamples / spp;
     const uint32_t maskWords = (spp + 31) / 32;
     // Contested samples exist only with the smooth raster (a bound placeholder otherwise).
@@ -335,13 +340,20 @@ class HiderImpl final : public Hider {
     vk::Buffer contested =
         ctx_.createBuffer(std::max<uint64_t>(contestWords, 1) * 4, "hider.contested");
     vk::Buffer contestList = ctx_.createBuffer((contestWords + 4) * 4, "hider.contestList");
-    // The filter writes every output pixel, into the image's own arrays where the device can
-    // import them (no download, and no second frame-sized array to touch).
-    vk::Buffer outColor = outputBuffer(image.rgba, pixels * 4, "hider.outColor");
-    vk::Buffer outDepth = opt_.depth ? outputBuffer(image.z, pixels, "hider.outDepth")
+    // The filter writes the output pixels into the image's own arrays where the device can
+    // import them (no download, and no second frame-sized array to touch). Colour starts as
+    // zeros, which empty blocks leave alone: fresh imported pages are zero and stay untouched
+    // there, a device buffer is filled.
+    bool colourZeroed = false;
+    vk::Buffer outColor = outputBuffer(image.rgba, pixels * 4, "hider.outColor", &colourZeroed);
+    vk::Buffer outDepth = opt_.depth ? outputBuffer(image.z, pixels, "hider.outDepth", nullptr)
                                      : ctx_.createBuffer(16, "hider.outDepth");  // unwritten
 
     auto cmd = ctx_.begin();
+    if (!colourZeroed) {
+      cmd->fill(outColor, 0, pixels * 16, 0);
+      cmd->barrier();
+    }
     auto scatter = [&](uint32_t row0, uint32_t row1, uint32_t entryBase) {
       cmd->fill(fillBuf, size_t(row0) * rw * 4, size_t(row1 - row0) * rw * 4, 0);
       cmd->barrier();
@@ -396,7 +408,6 @@ class HiderImpl final : public Hider {
       cmd->fill(sampleKeys, 0, bandPixels * spp * 8, 0xFFFFFFFFu);
       // Colours are read where a key says they were written, except by the own-colour filter.
       if (colourSource == kOwnColour) cmd->fill(sampleColor, 0, bandPixels * spp * 16, 0);
-      cmd->fill(pixelFlags, size_t(row0) * rw * 4, bandPixels * 4, 0);
       if (smoothRaster) {
         cmd->fill(contested, 0, bandPixels * maskWords * 4, 0);
         cmd->fill(contestList, 0, 16, 0);
@@ -418,9 +429,9 @@ class HiderImpl final : public Hider {
                      binned ? 1u : 0u};
       const vk::Buffer& bandSlotsOrAny = binned ? bandSlots : rects;
       const vk::Buffer& bandInfoOrAny = binned ? bandInfo : rects;
-      vk::BufferRange rsb[] = {verts_[0],  verts_[1],  verts_[2],      gridInfo_,
-                               rects,      sampleKeys, statsBuf,       sampleColor,
-                               pixelFlags, contested,  bandSlotsOrAny, bandInfoOrAny};
+      vk::BufferRange rsb[] = {verts_[0], verts_[1],   verts_[2], gridInfo_,
+                               rects,     sampleKeys,  statsBuf,  sampleColor,
+                               contested, bandSlotsOrAny, bandInfoOrAny};
       if (binned)
         cmd->dispatchIndirect(raster, rsb, &rsp, sizeof(rsp), bandInfo, size_t(bandIndex) * 16 + 4);
       else
@@ -463,8 +474,8 @@ class HiderImpl final : public Hider {
                        opt_.zThreshold,
                        opt_.jitter ? 1u : 0u,
                        0u};
-        vk::BufferRange smb[] = {verts_[0],   verts_[1],  verts_[2], gridInfo_,  offsets, entries,
-                                 sampleColor, sampleKeys, statsBuf,  pixelFlags, mpColour};
+        vk::BufferRange smb[] = {verts_[0],   verts_[1],  verts_[2], gridInfo_, offsets,
+                                 entries,     sampleColor, sampleKeys, statsBuf, mpColour};
         dispatch2D(*cmd, sampleKernel(), smb, &smp, sizeof(smp), ceilDiv(bandPixels * spp, 64));
         cmd->endPass();
         cmd->barrier();
@@ -484,8 +495,9 @@ class HiderImpl final : public Hider {
                     opt_.seed,
                     opt_.xwidth,
                     opt_.ywidth,
-                    opt_.jitter ? 1u : 0u};
-      vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, pixelFlags, mpColour};
+                    opt_.jitter ? 1u : 0u,
+                    1u};
+      vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, tileFlags, mpColour};
       dispatch2D(*cmd, filter, fb, &fp, sizeof(fp),
                  ceilDiv(uint64_t(ceilDiv(b.out1 - b.out0, kFilterBlockY)) *
                              ceilDiv(image.width, kFilterBlockX),
@@ -513,14 +525,19 @@ class HiderImpl final : public Hider {
   // A device buffer for `n` floats of output that `host` (resized to n here) receives: `host`
   // itself where the device imports host memory (large arrays: huge-page aligned), else a
   // buffer to download from.
-  vk::Buffer outputBuffer(vk::HostArray<float>& host, size_t n, const char* name) {
+  // *zeroed (where given): the buffer reads as zeros, `host` being a fresh allocation imported.
+  vk::Buffer outputBuffer(vk::HostArray<float>& host, size_t n, const char* name, bool* zeroed) {
     const size_t align = ctx_.hostImportAlignment();
     vk::Buffer b;
+    // A HostArray's fresh allocation reads as zero (HostVector.h: mapped pages or memset).
+    const bool fresh = host.capacity() == 0;
+    if (zeroed) *zeroed = false;
     if (align != 0 && n * 4 >= (size_t(1) << 20)) {
       const size_t bytes = (n * 4 + align - 1) / align * align;
       host.reserve(bytes / 4);  // the imported range lies inside the array
       host.resize(n);
       b = ctx_.importHostMemory(host.data(), bytes, name);
+      if (zeroed) *zeroed = b && fresh;
     }
     host.resize(n);
     return b ? std::move(b) : ctx_.createBuffer(n * 4, name);
@@ -610,17 +627,17 @@ class HiderImpl final : public Hider {
     return *slot;
   }
   const vk::Pipeline& sampleKernel() {
-    std::vector<vk::BindingKind> kinds = poolKinds(11);
-    kinds[10] = vk::BindingKind::TexelRgba32f;  // mpColour
-    return lazy(sample_, "hide/sample.comp", 11, sizeof(SamplePush), sampleDefines_, kinds);
+    std::vector<vk::BindingKind> kinds = poolKinds(10);
+    kinds[9] = vk::BindingKind::TexelRgba32f;  // mpColour
+    return lazy(sample_, "hide/sample.comp", 10, sizeof(SamplePush), sampleDefines_, kinds);
   }
   // The opaque raster without (smooth false) or with the colour stores and contested bits of
   // smooth-shaded micropolygons; the smooth one comes with its contest passes.
   const vk::Pipeline& rasterKernel(bool smooth) {
-    std::vector<vk::BindingKind> kinds = poolKinds(12);
+    std::vector<vk::BindingKind> kinds = poolKinds(11);
     kinds[4] = vk::BindingKind::TexelRg32ui;     // rects
-    kinds[10] = vk::BindingKind::TexelR32ui;     // band slots
-    kinds[11] = vk::BindingKind::TexelRgba32ui;  // band info
+    kinds[9] = vk::BindingKind::TexelR32ui;      // band slots
+    kinds[10] = vk::BindingKind::TexelRgba32ui;  // band info
     const std::string defines =
         strataDefines_ + "#define SMOOTH_RASTER " + (smooth ? "1" : "0") + "\n";
     if (smooth) {
@@ -629,7 +646,7 @@ class HiderImpl final : public Hider {
       lazy(resolve_, "hide/resolve.comp", 8, sizeof(ResolvePush), strataDefines_, poolKinds(8));
       lazy(resolveArgs_, "hide/resolve_args.comp", 1, sizeof(ScanPush));
     }
-    return lazy(smooth ? rasterSmooth_ : raster_, "hide/raster.comp", 12, sizeof(RasterPush),
+    return lazy(smooth ? rasterSmooth_ : raster_, "hide/raster.comp", 11, sizeof(RasterPush),
                 defines, std::move(kinds));
   }
   const vk::Pipeline& filterKernel(ColourSource source) {

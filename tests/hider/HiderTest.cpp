@@ -2,6 +2,7 @@
 // compositing formulas), never from the hider's own code.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -688,6 +689,79 @@ TEST_F(GpuTest, HiderFrameWrittenInPlaceMatchesADownloadedCropOfIt) {
       ASSERT_EQ(crop.z[size_t(y) * crop.width + x], full.z[size_t(y + 20) * full.width + x + 250])
           << x << "," << y;
     }
+}
+
+// Sparse specks of one or two pixels a side (squares on pixel boundaries: all of their pixels'
+// samples, none of their neighbours'), under a 5 x 5 box filter: every pixel's alpha is the
+// number of covered pixels in its 5 x 5 neighbourhood over 25, and colour follows. The filter
+// skips blocks whose footprint reaches no micropolygon (setup.comp's occupancy tiles): specks
+// on and across tile boundaries and at the image's edges, in a frame written in place and in a
+// crop (downloaded, another tiling of the region) of it.
+TEST_F(GpuTest, HiderSparseSpecksUnderAWideBoxFilterExactly) {
+  const int w = 640, h = 480;
+  struct Speck {
+    int x, y, size;
+  };
+  std::vector<Speck> specks = {{0, 0, 1},     {w - 1, 0, 1}, {0, h - 1, 1}, {w - 2, h - 2, 2},
+                               {3, 3, 2},     {4, 12, 1},    {7, 8, 2},     {8, 7, 1},
+                               {101, 203, 2}, {102, 207, 1}, {300, 299, 2}, {303, 300, 1},
+                               {35, 60, 2},   {200, 100, 2}};
+  uint32_t r = 12345;
+  while (specks.size() < 160) {
+    r = r * 1664525u + 1013904223u;
+    specks.push_back({int((r >> 8) % uint32_t(w - 1)), int((r >> 20) % uint32_t(h - 1)),
+                      1 + int((r >> 4) & 1u)});
+  }
+  const Vec3 colour = {0.3f, 0.6f, 0.9f};
+  std::vector<SyntheticGrid> grids;
+  std::vector<int> at(size_t(w) * h, 0);  // covered pixels
+  for (const Speck& k : specks) {
+    grids.push_back(makeGrid(
+        2, 2,
+        [&](float u, float v) {
+          return Vec3{float(k.x) + float(k.size) * u, -(float(k.y) + float(k.size) * v), 3.0f};
+        },
+        colour, {1, 1, 1}, TSL_GRID_TWO_SIDED));
+    for (int y = k.y; y < k.y + k.size; ++y)
+      for (int x = k.x; x < k.x + k.size; ++x) at[size_t(y) * w + x] = 1;
+  }
+  auto expectPixels = [&](const Image& im) {
+    for (int y = 0; y < im.height; ++y)
+      for (int x = 0; x < im.width; ++x) {
+        const int fx = x + im.originX, fy = y + im.originY;
+        int n = 0;
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) {
+            int qx = fx + dx, qy = fy + dy;
+            if (qx >= 0 && qy >= 0 && qx < w && qy < h) n += at[size_t(qy) * w + qx];
+          }
+        const float alpha = float(n) / 25.0f;
+        auto got = rgbaAt(im, x, y);
+        for (int c = 0; c < 3; ++c)
+          ASSERT_NEAR(got[c], colour[size_t(c)] * alpha, 1e-5) << fx << "," << fy;
+        ASSERT_NEAR(got[3], alpha, 1e-5) << fx << "," << fy;
+        const float z = im.z[size_t(y) * im.width + x];
+        if (at[size_t(fy) * w + fx])
+          ASSERT_EQ(z, 3.0f) << fx << "," << fy;
+        else
+          ASSERT_TRUE(std::isinf(z)) << fx << "," << fy;
+      }
+  };
+  HiderOptions o = baseOptions(w, h);
+  o.xwidth = o.ywidth = 5;
+  // Samples at their strata's centres: a jittered sample within half a unit in the last place
+  // of a pixel's edge lies on it in float raster coordinates (and goes to the neighbour).
+  o.jitter = false;
+  Image full = hideGrids(ctx(), o, grids);
+  ASSERT_GE(full.rgba.size() * 4, size_t(1) << 20) << "written in place";
+  expectPixels(full);
+  o.cropX0 = 1;
+  o.cropX1 = 167;
+  o.cropY0 = 198;
+  o.cropY1 = 307;
+  Image crop = hideGrids(ctx(), o, grids);
+  ASSERT_LT(crop.rgba.size() * 4, size_t(1) << 20) << "downloaded";
+  expectPixels(crop);
 }
 
 TEST_F(GpuTest, HiderBandsAndBatchesDoNotChangeTheImage) {
