@@ -429,8 +429,8 @@ class HiderImpl final : public Hider {
                      binned ? 1u : 0u};
       const vk::Buffer& bandSlotsOrAny = binned ? bandSlots : rects;
       const vk::Buffer& bandInfoOrAny = binned ? bandInfo : rects;
-      vk::BufferRange rsb[] = {verts_[0], verts_[1],   verts_[2], gridInfo_,
-                               rects,     sampleKeys,  statsBuf,  sampleColor,
+      vk::BufferRange rsb[] = {verts_[0], verts_[1],      verts_[2],    gridInfo_,
+                               rects,     sampleKeys,     statsBuf,     sampleColor,
                                contested, bandSlotsOrAny, bandInfoOrAny};
       if (binned)
         cmd->dispatchIndirect(raster, rsb, &rsp, sizeof(rsp), bandInfo, size_t(bandIndex) * 16 + 4);
@@ -474,8 +474,8 @@ class HiderImpl final : public Hider {
                        opt_.zThreshold,
                        opt_.jitter ? 1u : 0u,
                        0u};
-        vk::BufferRange smb[] = {verts_[0],   verts_[1],  verts_[2], gridInfo_, offsets,
-                                 entries,     sampleColor, sampleKeys, statsBuf, mpColour};
+        vk::BufferRange smb[] = {verts_[0], verts_[1],   verts_[2],  gridInfo_, offsets,
+                                 entries,   sampleColor, sampleKeys, statsBuf,  mpColour};
         dispatch2D(*cmd, sampleKernel(), smb, &smp, sizeof(smp), ceilDiv(bandPixels * spp, 64));
         cmd->endPass();
         cmd->barrier();
