@@ -337,10 +337,51 @@ void minCullTiles(const Primitive& prim, uint32_t* ku, uint32_t* kv) {
   }
 }
 
-// Crack-free dicing of a whole face: one dice rate per direction for the face (the longest
-// raster polyline of a 9x9 net along u and along v), tiles of equal parameter size and equal vertex
-// counts, so neighbouring grids share their edge vertices bit for bit. Returns false when the face
-// cannot be measured (it crosses the eye plane).
+// An interval of a face's parameter range along one direction and its micropolygon count.
+struct DiceBand {
+  double t0, t1;
+  uint32_t count;
+};
+
+// Cuts [0, 1] into bands of at most `most` micropolygons and at most `widest` of parameter,
+// each as wide as those allow. density[k]: micropolygons per unit of lattice segment k (of
+// density.size() equal segments), the densest raster spacing found anywhere along it. A band's
+// count is its densest segment's density times its width: dicing it evenly then keeps every
+// micropolygon edge of the band at most sqrt(ShadingRate) long (up to the lattice's resolution).
+std::vector<DiceBand> diceBands(const std::vector<double>& density, uint32_t most, double widest) {
+  std::vector<DiceBand> bands;
+  const double n = double(density.size());
+  const double widestSegs = std::max(widest * n, 1e-9);
+  double start = 0, densest = 0;
+  auto close = [&](double end) {
+    uint32_t c = uint32_t(std::clamp(std::ceil(densest * (end - start) - 1e-6), 1.0, double(most)));
+    bands.push_back({start / n, end / n, c});
+    start = end;
+  };
+  for (size_t k = 0; k < density.size(); ++k) {
+    densest = std::max(densest, density[k]);
+    for (;;) {
+      double end = start + std::min(double(most) / std::max(densest, 1e-12), widestSegs);
+      if (end >= double(k + 1) - 1e-9) break;
+      close(end);
+      densest = density[k];  // the next band starts inside segment k
+    }
+  }
+  close(n);
+  bands.back().t1 = 1.0;
+  return bands;
+}
+
+// Crack-free dicing of a whole face into columns (intervals of u) and rows (intervals of v):
+// every grid of a column has the column's u range and vertex count along u, every grid of a
+// row the row's along v, so grids that meet share their edge's parameters and vertex counts,
+// hence their edge vertices bit for bit. Each column is as wide as its micropolygons allow,
+// its count along u set by the densest raster spacing found in it over the whole face (a
+// lattice of raster positions); rows likewise along v. So no micropolygon edge is longer than
+// sqrt(ShadingRate) where the face is seen square on, and foreshortened parts get fewer
+// micropolygons. (One rate for the whole face, its longest raster polyline divided evenly, gave
+// the micropolygons of a sphere's middle pi/2 pixels a side and slivers at its rim.) Returns
+// false when the face cannot be measured (it crosses the eye plane).
 bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
                   const state::Camera& cam, const FacingCull& cull, const SplitOptions& opt,
                   std::vector<GridDesc>* out, SplitStats* stats) {
@@ -353,7 +394,7 @@ bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
       r[j][i] = cam.toRaster(p);
     }
   // Longest raster polyline of the net along u and along v (the adaptive split's estimate,
-  // over the whole face).
+  // over the whole face): the size of the face, for the limits below and the lattice.
   double lu = 0, lv = 0;
   for (int j = 0; j < n; ++j) {
     double a = 0, b = 0;
@@ -382,26 +423,100 @@ bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
     else
       --kvMin;
   }
-  // Fewest tiles whose grids fit the point limit.
-  uint32_t bestKu = 0, bestKv = 0, bestNu = 0, bestNv = 0;
-  uint64_t best = ~uint64_t(0);
-  for (uint32_t ku = std::min<uint32_t>(kuMin, uint32_t(su)); ku <= 4096 && ku <= su; ++ku) {
-    uint32_t nu = uint32_t(std::ceil(su / ku)) + 1;
-    if (nu * 2 > opt.maxGridPoints) continue;
-    uint32_t nvMax = opt.maxGridPoints / nu;
-    uint32_t kv = std::max(uint32_t(std::ceil(sv / double(nvMax - 1))),
-                           std::min<uint32_t>(kvMin, uint32_t(sv)));
-    uint32_t nv = uint32_t(std::ceil(sv / kv)) + 1;
-    uint64_t tiles = uint64_t(ku) * kv;
-    if (tiles < best) best = tiles, bestKu = ku, bestKv = kv, bestNu = nu, bestNv = nv;
+  // Lattice of raster positions, a segment about 4 micropolygons long (a band's densest spacing
+  // is measured at this resolution: 6 let a small sphere's edges reach 1.055 pixels, 4 keeps
+  // them within 1.01), 8 to 256 segments a side.
+  const int mu = int(std::clamp(std::ceil(su / 4), 8.0, 256.0)) + 1;
+  const int mv = int(std::clamp(std::ceil(sv / 4), 8.0, 256.0)) + 1;
+  std::vector<Vec3> lat(size_t(mu) * mv);
+  for (int j = 0; j < mv; ++j)
+    for (int i = 0; i < mu; ++i) {
+      Vec3 p = prim.evalP(face, double(i) / (mu - 1), double(j) / (mv - 1));
+      if (!cam.orthographic && p.z < cam.nearClip) return false;
+      lat[size_t(j) * mu + i] = cam.toRaster(p);
+    }
+  auto at = [&](int i, int j) { return lat[size_t(j) * mu + i]; };
+  std::vector<double> densityU(size_t(mu - 1), 0.0), densityV(size_t(mv - 1), 0.0);
+  for (int j = 0; j < mv; ++j)
+    for (int i = 0; i < mu; ++i) {
+      if (i + 1 < mu) {
+        Vec3 a = at(i, j), b = at(i + 1, j);
+        densityU[size_t(i)] =
+            std::max(densityU[size_t(i)], std::hypot(b.x - a.x, b.y - a.y) / side);
+      }
+      if (j + 1 < mv) {
+        Vec3 a = at(i, j), b = at(i, j + 1);
+        densityV[size_t(j)] =
+            std::max(densityV[size_t(j)], std::hypot(b.x - a.x, b.y - a.y) / side);
+      }
+    }
+  // Grids of up to (most + 1)^2 vertices; a face that needs a single band in one direction
+  // gets longer bands in the other.
+  const uint32_t maxPts = opt.maxGridPoints;
+  uint32_t most = 1;
+  while ((most + 2) * (most + 2) <= maxPts) ++most;
+  // Rows by area: ShadingRate is an area, so a row needs only as many micropolygons along v as
+  // keep every micropolygon's raster area (the parallelogram of its u and v steps, at the
+  // columns' u steps) within it, and its v edges within kStretch times sqrt(ShadingRate). Where
+  // u is foreshortened (a sphere's rim, its poles) micropolygons stay longer and thin instead of
+  // being diced as finely along v as the middle needs. (A stretch of 2 left too coarse a
+  // spotlight's cone edge on a sphere's rim for RenderTest's per-pixel reference; 1.5 keeps it
+  // and the bench sphere at 0.93 of the points one rate per face gave, whose middle had
+  // micropolygons of 2.5 pixels.)
+  constexpr double kStretch = 1.5;
+  auto rowsFor = [&](const std::vector<DiceBand>& cols) {
+    std::vector<double> uStep(size_t(mu - 1), 0.0);  // u step over each lattice segment
+    for (const DiceBand& c : cols) {
+      const double a = c.t0 * (mu - 1), b = c.t1 * (mu - 1), step = (b - a) / c.count;
+      for (int k = std::max(0, int(std::floor(a))); k < std::min(mu - 1, int(std::ceil(b))); ++k)
+        uStep[size_t(k)] = std::max(uStep[size_t(k)], step);
+    }
+    std::vector<double> density(densityV.size(), 0.0);
+    for (int j = 0; j + 1 < mv; ++j)
+      for (int i = 0; i + 1 < mu; ++i) {
+        Vec3 p = at(i, j), pu = at(i + 1, j), pv = at(i, j + 1), q = at(i + 1, j + 1);
+        // Raster area of a micropolygon at the column's u step and one lattice segment along
+        // v, in ShadingRates (the larger of the parallelograms at the cell's two opposite
+        // corners): the row's count per v segment that brings it down to one.
+        double a0 = std::fabs((pu.x - p.x) * (pv.y - p.y) - (pu.y - p.y) * (pv.x - p.x));
+        double a1 = std::fabs((q.x - pv.x) * (q.y - pu.y) - (q.y - pv.y) * (q.x - pu.x));
+        double area = std::max(a0, a1) * uStep[size_t(i)] / (side * side);
+        density[size_t(j)] = std::max(density[size_t(j)], area);
+      }
+    for (size_t j = 0; j < densityV.size(); ++j)
+      density[j] = std::max(density[j], densityV[j] / kStretch);
+    uint32_t widest = 1;
+    for (const DiceBand& c : cols) widest = std::max(widest, c.count);
+    return diceBands(density, std::min(maxPts / (widest + 1) - 1, maxPts / 2 - 1), 1.0 / kvMin);
+  };
+  auto longest = [](const std::vector<DiceBand>& bands) {
+    uint32_t m = 1;
+    for (const DiceBand& b : bands) m = std::max(m, b.count);
+    return m;
+  };
+  // Columns by edge length along u, at most `most` a grid; where the rows come out shorter,
+  // longer columns fill the grids better (fewer, fuller grids) when they make fewer tiles.
+  std::vector<DiceBand> cols = diceBands(densityU, most, 1.0 / kuMin);
+  std::vector<DiceBand> rows = rowsFor(cols);
+  const uint32_t shortRows = longest(rows);
+  const uint32_t colMost = std::min(maxPts / (shortRows + 1) - 1, maxPts / 2 - 1);
+  if (colMost > most) {
+    std::vector<DiceBand> wideCols = diceBands(densityU, colMost, 1.0 / kuMin);
+    std::vector<DiceBand> wideRows = rowsFor(wideCols);
+    if ((longest(wideCols) + 1) * (longest(wideRows) + 1) <= maxPts &&
+        wideCols.size() * wideRows.size() < cols.size() * rows.size()) {
+      cols = std::move(wideCols);
+      rows = std::move(wideRows);
+    }
   }
-  if (!bestKu) return false;
+  if (double(cols.size()) * double(rows.size()) > 1e6) return false;
   double wx0 = cam.cropX0 - opt.cullMargin, wx1 = cam.cropX1 + opt.cullMargin;
   double wy0 = cam.cropY0 - opt.cullMargin, wy1 = cam.cropY1 + opt.cullMargin;
-  for (uint32_t b = 0; b < bestKv; ++b)
-    for (uint32_t a = 0; a < bestKu; ++a) {
-      float u0 = float(a) / bestKu, u1 = float(a + 1) / bestKu;
-      float v0 = float(b) / bestKv, v1 = float(b + 1) / bestKv;
+  for (const DiceBand& row : rows)
+    for (const DiceBand& col : cols) {
+      // Parameters as the grid records store them: both neighbours of an edge round the same
+      // double to the same float.
+      float u0 = float(col.t0), u1 = float(col.t1), v0 = float(row.t0), v1 = float(row.t1);
       Bound bd = boundPatch(prim, face, u0, u1, v0, v1);
       if (bd.hi.z < cam.nearClip || bd.lo.z > cam.farClip) {
         ++stats->culled;
@@ -419,7 +534,7 @@ bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
         ++stats->backFacing;
         continue;
       }
-      out->push_back({primIndex, face, u0, u1, v0, v1, bestNu, bestNv});
+      out->push_back({primIndex, face, u0, u1, v0, v1, col.count + 1, row.count + 1});
     }
   return true;
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 namespace tessera::geom {
 namespace {
@@ -297,8 +298,9 @@ TEST(Split, OneSidedSphereMicropolygonsTrackProjectedArea) {
   double area = M_PI * radius * radius;
   SphereSplit one = splitBenchSphere(1, false);
   double ratio = double(micropolygons(one.grids)) / area;
-  // One rate per face (crack-free tiles) over-dices the foreshortened rim and the poles by
-  // about 2 on a sphere; the culled back half no longer doubles that.
+  // Columns and rows of their own rates (crack-free tiles) still over-dice parts of the rim
+  // and the poles (a row's rate is its densest column's); the culled back half no longer
+  // doubles that.
   EXPECT_GT(ratio, 0.8);
   EXPECT_LT(ratio, 2.4);
 }
@@ -372,8 +374,9 @@ namespace tessera::geom {
 namespace {
 
 TEST(Split, CurvedFacesAreDicedCrackFree) {
-  // A sphere seen pole-on: crack-free dicing gives every grid the same vertex counts and tiles
-  // of equal parameter size, so grids that meet share their edge vertices exactly.
+  // A sphere seen pole-on: crack-free dicing cuts the face into columns (u intervals) and rows
+  // (v intervals); every grid of a column has its u range and vertex count along u, every grid
+  // of a row its v range and count along v, so grids that meet share their edge vertices.
   state::Camera cam = perspectiveCamera(256, 256, 30);
   state::GeometryItem g = item("Sphere", {1, -1, 1, 360});
   g.objectToCamera = Matrix::translate(0, 0, 5);
@@ -384,12 +387,23 @@ TEST(Split, CurvedFacesAreDicedCrackFree) {
   SplitStats stats;
   splitPrimitive(prims[0], 0, cam, SplitOptions{}, &grids, &stats);
   ASSERT_GT(grids.size(), 4u);
+  std::map<float, uint32_t> nuOfColumn, nvOfRow;
+  std::map<float, float> columnEnd, rowEnd;
   for (const GridDesc& d : grids) {
-    EXPECT_EQ(d.nu, grids[0].nu);
-    EXPECT_EQ(d.nv, grids[0].nv);
-    EXPECT_NEAR(d.u1 - d.u0, grids[0].u1 - grids[0].u0, 1e-6);
-    EXPECT_NEAR(d.v1 - d.v0, grids[0].v1 - grids[0].v0, 1e-6);
+    auto [c, newColumn] = nuOfColumn.emplace(d.u0, d.nu);
+    EXPECT_EQ(c->second, d.nu) << "column at u " << d.u0;
+    auto [ce, newColumnEnd] = columnEnd.emplace(d.u0, d.u1);
+    EXPECT_EQ(ce->second, d.u1) << "column at u " << d.u0;
+    auto [r, newRow] = nvOfRow.emplace(d.v0, d.nv);
+    EXPECT_EQ(r->second, d.nv) << "row at v " << d.v0;
+    auto [re, newRowEnd] = rowEnd.emplace(d.v0, d.v1);
+    EXPECT_EQ(re->second, d.v1) << "row at v " << d.v0;
   }
+  // Columns and rows tile the parameter range: each ends where the next begins.
+  for (auto it = columnEnd.begin(); std::next(it) != columnEnd.end(); ++it)
+    EXPECT_EQ(it->second, std::next(it)->first);
+  for (auto it = rowEnd.begin(); std::next(it) != rowEnd.end(); ++it)
+    EXPECT_EQ(it->second, std::next(it)->first);
   // The price over adaptive splitting is bounded.
   SplitOptions off;
   off.crackFree = false;
@@ -399,6 +413,54 @@ TEST(Split, CurvedFacesAreDicedCrackFree) {
   for (const GridDesc& d : adaptive) pa += d.nu * d.nv;
   for (const GridDesc& d : grids) pu += d.nu * d.nv;
   EXPECT_LE(double(pu), 2.5 * double(pa));
+}
+
+}  // namespace
+}  // namespace tessera::geom
+
+namespace tessera::geom {
+namespace {
+
+// ShadingRate 1 (an area): no micropolygon of the bench sphere covers more than a pixel (up to
+// the split's measuring lattice), where the sphere faces the camera and along its rim alike;
+// edges along u stay within a pixel, and along v within 1.5 (longer thin micropolygons where u
+// is foreshortened). The vertices are evaluated at the grids' parameters as the dicer
+// spaces them and projected here. (One dice rate for the whole face made the middle's
+// micropolygons 1.6 to 1.95 pixels a side, 2.5 to 3.8 pixels of area.)
+TEST(Split, SphereMicropolygonsStayWithinTheShadingRate) {
+  for (double distance : {5.0, 40.0}) {  // the 1080p bench sphere, and a small one
+    SCOPED_TRACE(distance);
+    SphereSplit s = splitBenchSphere(1, false, true, distance);
+    state::Camera cam = perspectiveCamera(1920, 1080, 30);
+    ASSERT_FALSE(s.grids.empty());
+    auto raster = [&](const GridDesc& d, uint32_t i, uint32_t j) {
+      double u = d.u0 + (d.u1 - d.u0) * double(i) / (d.nu - 1);
+      double v = d.v0 + (d.v1 - d.v0) * double(j) / (d.nv - 1);
+      return cam.toRaster(s.prim.evalP(0, u, v));
+    };
+    auto tri = [](Vec3 a, Vec3 b, Vec3 c) {
+      return 0.5 * std::fabs((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+    };
+    double largest = 0, longestU = 0, longestV = 0, total = 0;
+    uint64_t mps = 0;
+    for (const GridDesc& d : s.grids)
+      for (uint32_t j = 0; j + 1 < d.nv; ++j)
+        for (uint32_t i = 0; i + 1 < d.nu; ++i) {
+          Vec3 p00 = raster(d, i, j), p10 = raster(d, i + 1, j), p01 = raster(d, i, j + 1),
+               p11 = raster(d, i + 1, j + 1);
+          double area = tri(p00, p10, p11) + tri(p00, p11, p01);
+          largest = std::max(largest, area);
+          total += area;
+          longestU = std::max(longestU, std::hypot(p10.x - p00.x, p10.y - p00.y));
+          longestV = std::max(longestV, std::hypot(p01.x - p00.x, p01.y - p00.y));
+          ++mps;
+        }
+    EXPECT_GT(mps, distance < 10 ? 500000u : 5000u);
+    EXPECT_LE(largest, 1.03);
+    EXPECT_LE(longestU, 1.03);
+    EXPECT_LE(longestV, 1.55);
+    EXPECT_GT(total / double(mps), 0.4) << "and not needlessly fine";
+  }
 }
 
 }  // namespace
