@@ -455,60 +455,81 @@ bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
   const uint32_t maxPts = opt.maxGridPoints;
   uint32_t most = 1;
   while ((most + 2) * (most + 2) <= maxPts) ++most;
-  // Rows by area: ShadingRate is an area, so a row needs only as many micropolygons along v as
-  // keep every micropolygon's raster area (the parallelogram of its u and v steps, at the
-  // columns' u steps) within it, and its v edges within kStretch times sqrt(ShadingRate). Where
-  // u is foreshortened (a sphere's rim, its poles) micropolygons stay longer and thin instead of
-  // being diced as finely along v as the middle needs. (A stretch of 2 left too coarse a
-  // spotlight's cone edge on a sphere's rim for RenderTest's per-pixel reference; 1.5 keeps it
-  // and the bench sphere at 0.93 of the points one rate per face gave, whose middle had
-  // micropolygons of 2.5 pixels.)
+  // One direction ("A") by edge length, the other ("B") by area: ShadingRate is an area, so a
+  // band along B needs only as many micropolygons as keep every micropolygon's raster area (the
+  // parallelogram of its A and B steps, at the A bands' steps) within it, and its B edges
+  // within kStretch times sqrt(ShadingRate). Where A is foreshortened (a sphere's rim, its
+  // poles) micropolygons stay longer and thin instead of being diced along B as finely as the
+  // middle needs. (A stretch of 2 left too coarse a spotlight's cone edge on a sphere's rim for
+  // RenderTest's per-pixel reference; 1.5 keeps it and the bench sphere at 0.93 of the points
+  // one rate per face gave, whose middle had micropolygons of 2.5 pixels.) Both assignments of
+  // u and v are planned and the one with fewer points kept (off-axis spheres differ).
   constexpr double kStretch = 1.5;
-  auto rowsFor = [&](const std::vector<DiceBand>& cols) {
-    std::vector<double> uStep(size_t(mu - 1), 0.0);  // u step over each lattice segment
-    for (const DiceBand& c : cols) {
-      const double a = c.t0 * (mu - 1), b = c.t1 * (mu - 1), step = (b - a) / c.count;
-      for (int k = std::max(0, int(std::floor(a))); k < std::min(mu - 1, int(std::ceil(b))); ++k)
-        uStep[size_t(k)] = std::max(uStep[size_t(k)], step);
-    }
-    std::vector<double> density(densityV.size(), 0.0);
-    for (int j = 0; j + 1 < mv; ++j)
-      for (int i = 0; i + 1 < mu; ++i) {
-        Vec3 p = at(i, j), pu = at(i + 1, j), pv = at(i, j + 1), q = at(i + 1, j + 1);
-        // Raster area of a micropolygon at the column's u step and one lattice segment along
-        // v, in ShadingRates (the larger of the parallelograms at the cell's two opposite
-        // corners): the row's count per v segment that brings it down to one.
-        double a0 = std::fabs((pu.x - p.x) * (pv.y - p.y) - (pu.y - p.y) * (pv.x - p.x));
-        double a1 = std::fabs((q.x - pv.x) * (q.y - pu.y) - (q.y - pv.y) * (q.x - pu.x));
-        double area = std::max(a0, a1) * uStep[size_t(i)] / (side * side);
-        density[size_t(j)] = std::max(density[size_t(j)], area);
-      }
-    for (size_t j = 0; j < densityV.size(); ++j)
-      density[j] = std::max(density[j], densityV[j] / kStretch);
-    uint32_t widest = 1;
-    for (const DiceBand& c : cols) widest = std::max(widest, c.count);
-    return diceBands(density, std::min(maxPts / (widest + 1) - 1, maxPts / 2 - 1), 1.0 / kvMin);
+  struct Plan {
+    std::vector<DiceBand> cols, rows;
+    double points = 0;
   };
   auto longest = [](const std::vector<DiceBand>& bands) {
     uint32_t m = 1;
     for (const DiceBand& b : bands) m = std::max(m, b.count);
     return m;
   };
-  // Columns by edge length along u, at most `most` a grid; where the rows come out shorter,
-  // longer columns fill the grids better (fewer, fuller grids) when they make fewer tiles.
-  std::vector<DiceBand> cols = diceBands(densityU, most, 1.0 / kuMin);
-  std::vector<DiceBand> rows = rowsFor(cols);
-  const uint32_t shortRows = longest(rows);
-  const uint32_t colMost = std::min(maxPts / (shortRows + 1) - 1, maxPts / 2 - 1);
-  if (colMost > most) {
-    std::vector<DiceBand> wideCols = diceBands(densityU, colMost, 1.0 / kuMin);
-    std::vector<DiceBand> wideRows = rowsFor(wideCols);
-    if ((longest(wideCols) + 1) * (longest(wideRows) + 1) <= maxPts &&
-        wideCols.size() * wideRows.size() < cols.size() * rows.size()) {
-      cols = std::move(wideCols);
-      rows = std::move(wideRows);
+  auto plan = [&](bool vByEdge) {
+    const int na = vByEdge ? mv : mu, nb = vByEdge ? mu : mv;
+    auto ab = [&](int a, int b) { return vByEdge ? at(b, a) : at(a, b); };
+    const std::vector<double>& densityA = vByEdge ? densityV : densityU;
+    const std::vector<double>& densityB = vByEdge ? densityU : densityV;
+    const double widestA = 1.0 / (vByEdge ? kvMin : kuMin),
+                 widestB = 1.0 / (vByEdge ? kuMin : kvMin);
+    auto bandsB = [&](const std::vector<DiceBand>& bandsA) {
+      std::vector<double> step(size_t(na - 1), 0.0);  // A step over each lattice segment
+      for (const DiceBand& c : bandsA) {
+        const double a = c.t0 * (na - 1), b = c.t1 * (na - 1), st = (b - a) / c.count;
+        for (int k = std::max(0, int(std::floor(a))); k < std::min(na - 1, int(std::ceil(b))); ++k)
+          step[size_t(k)] = std::max(step[size_t(k)], st);
+      }
+      std::vector<double> density(densityB.size(), 0.0);
+      for (int j = 0; j + 1 < nb; ++j)
+        for (int i = 0; i + 1 < na; ++i) {
+          Vec3 p = ab(i, j), pa = ab(i + 1, j), pb = ab(i, j + 1), q = ab(i + 1, j + 1);
+          // Raster area of a micropolygon at the A band's step and one lattice segment along
+          // B, in ShadingRates (the larger of the parallelograms at the cell's two opposite
+          // corners): the B band's count per segment that brings it down to one.
+          double a0 = std::fabs((pa.x - p.x) * (pb.y - p.y) - (pa.y - p.y) * (pb.x - p.x));
+          double a1 = std::fabs((q.x - pb.x) * (q.y - pa.y) - (q.y - pb.y) * (q.x - pa.x));
+          density[size_t(j)] =
+              std::max(density[size_t(j)], std::max(a0, a1) * step[size_t(i)] / (side * side));
+        }
+      for (size_t j = 0; j < densityB.size(); ++j)
+        density[j] = std::max(density[j], densityB[j] / kStretch);
+      return diceBands(density, std::min(maxPts / (longest(bandsA) + 1) - 1, maxPts / 2 - 1),
+                       widestB);
+    };
+    // A bands of at most `most` a grid; where the B bands come out shorter, longer A bands fill
+    // the grids better (fewer, fuller grids) when they make fewer tiles.
+    std::vector<DiceBand> a = diceBands(densityA, most, widestA), b = bandsB(a);
+    const uint32_t aMost = std::min(maxPts / (longest(b) + 1) - 1, maxPts / 2 - 1);
+    if (aMost > most) {
+      std::vector<DiceBand> wideA = diceBands(densityA, aMost, widestA), wideB = bandsB(wideA);
+      if ((longest(wideA) + 1) * (longest(wideB) + 1) <= maxPts &&
+          wideA.size() * wideB.size() < a.size() * b.size()) {
+        a = std::move(wideA);
+        b = std::move(wideB);
+      }
     }
-  }
+    Plan r;
+    double pa = 0, pb = 0;
+    for (const DiceBand& x : a) pa += x.count + 1;
+    for (const DiceBand& x : b) pb += x.count + 1;
+    r.points = pa * pb;
+    r.cols = vByEdge ? std::move(b) : std::move(a);
+    r.rows = vByEdge ? std::move(a) : std::move(b);
+    return r;
+  };
+  Plan chosen = plan(false), other = plan(true);
+  if (other.points < chosen.points) chosen = std::move(other);
+  std::vector<DiceBand>& cols = chosen.cols;
+  std::vector<DiceBand>& rows = chosen.rows;
   if (double(cols.size()) * double(rows.size()) > 1e6) return false;
   double wx0 = cam.cropX0 - opt.cullMargin, wx1 = cam.cropX1 + opt.cullMargin;
   double wy0 = cam.cropY0 - opt.cullMargin, wy1 = cam.cropY1 + opt.cullMargin;

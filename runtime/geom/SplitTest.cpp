@@ -423,10 +423,10 @@ namespace {
 
 // ShadingRate 1 (an area): no micropolygon of the bench sphere covers more than a pixel (up to
 // the split's measuring lattice), where the sphere faces the camera and along its rim alike;
-// edges along u stay within a pixel, and along v within 1.5 (longer thin micropolygons where u
-// is foreshortened). The vertices are evaluated at the grids' parameters as the dicer
-// spaces them and projected here. (One dice rate for the whole face made the middle's
-// micropolygons 1.6 to 1.95 pixels a side, 2.5 to 3.8 pixels of area.)
+// edges along one direction stay within a pixel, along the other within 1.5 (longer thin
+// micropolygons where the first is foreshortened). The vertices are evaluated at the grids'
+// parameters as the dicer spaces them and projected here. (One dice rate for the whole face made
+// the middle's micropolygons 1.6 to 1.95 pixels a side, 2.5 to 3.8 pixels of area.)
 TEST(Split, SphereMicropolygonsStayWithinTheShadingRate) {
   for (double distance : {5.0, 40.0}) {  // the 1080p bench sphere, and a small one
     SCOPED_TRACE(distance);
@@ -457,8 +457,9 @@ TEST(Split, SphereMicropolygonsStayWithinTheShadingRate) {
         }
     EXPECT_GT(mps, distance < 10 ? 500000u : 5000u);
     EXPECT_LE(largest, 1.03);
-    EXPECT_LE(longestU, 1.03);
-    EXPECT_LE(longestV, 1.55);
+    // One direction by edge length, the other by area (which one: the split's cheaper plan).
+    EXPECT_LE(std::min(longestU, longestV), 1.03);
+    EXPECT_LE(std::max(longestU, longestV), 1.55);
     EXPECT_GT(total / double(mps), 0.4) << "and not needlessly fine";
   }
 }
