@@ -124,8 +124,8 @@ void main() {
   int qy0 = row0 - int(pc.my), qy1 = min(row0 + int(BY) - 1 + int(pc.my), int(sampleRow1) - 1);
   // No micropolygon reaches the footprint's occupancy tiles: the pixels are empty without
   // reading their samples (nor, where outColor holds zeros already, writing their colour).
-  // The host clears the samples of every tile, so reading those of a tile without
-  // micropolygons would give the same empty result.
+  // The host clears only the samples of occupied tiles and of those within this footprint's
+  // reach of one (Hider.cpp dilateTiles): a block that reads at all reads cleared samples.
   uint candidates = 0u;
   const uint tilesX = (pc.rw + HIDE_TILE - 1u) / HIDE_TILE;
   for (uint ty = uint(qy0) / HIDE_TILE; ty <= uint(qy1) / HIDE_TILE; ++ty)

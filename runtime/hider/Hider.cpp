@@ -240,6 +240,16 @@ class HiderImpl final : public Hider {
     uint32_t counters[kStatsBytes / 4];
     ctx_.download(statsBuf, counters, kStatsBytes);
     const bool anyTransparent = counters[4] != 0;
+    // The tiles whose samples a band's passes can touch: the occupied ones (every sample the
+    // raster or the compositor writes lies in a kept micropolygon's rectangle) and those within
+    // the filter's reach of them (a block reads its whole footprint once any of it is
+    // occupied). Only their samples are cleared: around a lone object, most of the frame's.
+    std::vector<uint32_t> occupied(size_t(tilesX * tilesY));
+    ctx_.download(tileFlags, occupied.data(), occupied.size() * 4);
+    const std::vector<uint8_t> touched =
+        dilateTiles(occupied, uint32_t(tilesX), uint32_t(tilesY),
+                    ceilDiv(kFilterBlockX - 1 + 2 * uint32_t(mx_), kTile),
+                    ceilDiv(kFilterBlockY - 1 + 2 * uint32_t(my_), kTile));
     // Opaque micropolygons by shading interpolation: the smooth ones need the raster's colour
     // stores and contest passes; colours of "constant" ones are fetched by name.
     const uint32_t smoothOpaque = counters[5];
@@ -405,9 +415,13 @@ class HiderImpl final : public Hider {
       const uint64_t bandPixels = uint64_t(row1 - row0) * rw;
       stats_.samples += bandPixels * spp;
       cmd->beginPass("hide.clear");
-      cmd->fill(sampleKeys, 0, bandPixels * spp * 8, 0xFFFFFFFFu);
-      // Colours are read where a key says they were written, except by the own-colour filter.
-      if (colourSource == kOwnColour) cmd->fill(sampleColor, 0, bandPixels * spp * 16, 0);
+      for (const auto& [p0, p1] : clearRuns(touched, uint32_t(tilesX), row0, row1, rw)) {
+        cmd->fill(sampleKeys, size_t(p0) * spp * 8, size_t(p1 - p0) * spp * 8, 0xFFFFFFFFu);
+        // Colours are read where a key says they were written, except by the own-colour
+        // filter.
+        if (colourSource == kOwnColour)
+          cmd->fill(sampleColor, size_t(p0) * spp * 16, size_t(p1 - p0) * spp * 16, 0);
+      }
       if (smoothRaster) {
         cmd->fill(contested, 0, bandPixels * maskWords * 4, 0);
         cmd->fill(contestList, 0, 16, 0);
@@ -586,6 +600,52 @@ class HiderImpl final : public Hider {
     uint32_t gx = uint32_t(std::min<uint64_t>(groups, maxX));
     uint32_t gy = ceilDiv(groups, gx);
     cmd.dispatch(p, b, push, bytes, gx, gy);
+  }
+
+  // Occupancy tiles (tilesX x tilesY, row-major) dilated by `rx` and `ry` tiles.
+  static std::vector<uint8_t> dilateTiles(const std::vector<uint32_t>& flags, uint32_t tilesX,
+                                          uint32_t tilesY, uint32_t rx, uint32_t ry) {
+    std::vector<uint8_t> across(flags.size(), 0), out(flags.size(), 0);
+    for (uint32_t y = 0; y < tilesY; ++y)
+      for (uint32_t x = 0; x < tilesX; ++x)
+        if (flags[size_t(y) * tilesX + x] != 0)
+          for (uint32_t d = x > rx ? x - rx : 0; d <= std::min(tilesX - 1, x + rx); ++d)
+            across[size_t(y) * tilesX + d] = 1;
+    for (uint32_t y = 0; y < tilesY; ++y)
+      for (uint32_t x = 0; x < tilesX; ++x)
+        if (across[size_t(y) * tilesX + x] != 0)
+          for (uint32_t d = y > ry ? y - ry : 0; d <= std::min(tilesY - 1, y + ry); ++d)
+            out[size_t(d) * tilesX + x] = 1;
+    return out;
+  }
+  // The pixels of region rows [row0, row1) in touched tiles, as ranges of pixel indices within
+  // the band (row-major, like the sample buffers), merged across gaps small enough that one
+  // fill costs less than two; the whole band where that would take too many fills.
+  static std::vector<std::pair<uint32_t, uint32_t>> clearRuns(const std::vector<uint8_t>& touched,
+                                                              uint32_t tilesX, uint32_t row0,
+                                                              uint32_t row1, uint32_t rw) {
+    constexpr uint32_t kMergeGap = 64, kMostRuns = 4096;  // pixels; fills
+    std::vector<std::pair<uint32_t, uint32_t>> runs;
+    for (uint32_t y = row0; y < row1; ++y) {
+      const uint8_t* row = &touched[size_t(y / kTile) * tilesX];
+      for (uint32_t tx = 0; tx < tilesX;) {
+        if (!row[tx]) {
+          ++tx;
+          continue;
+        }
+        uint32_t end = tx;
+        while (end < tilesX && row[end]) ++end;
+        const uint32_t p0 = (y - row0) * rw + tx * kTile;
+        const uint32_t p1 = (y - row0) * rw + std::min(end * kTile, rw);
+        if (!runs.empty() && p0 <= runs.back().second + kMergeGap)
+          runs.back().second = p1;
+        else
+          runs.push_back({p0, p1});
+        tx = end;
+      }
+      if (runs.size() > kMostRuns) return {{0u, (row1 - row0) * rw}};
+    }
+    return runs;
   }
 
   // Exclusive scan of `n` uints in place; level sums in `keep` (alive until submit).
