@@ -49,7 +49,6 @@ layout(push_constant) uniform Push {
   uint xs, ys, seed;
   float xwidth, ywidth;
   uint jitter;
-  uint outputZeroed;  // outColor holds zeros: empty blocks need not write it
 } pc;
 
 const float PI = 3.14159265358979;
@@ -123,7 +122,7 @@ void main() {
   int qx0 = col0 - int(pc.mx), qx1 = min(col0 + int(BX) - 1 + int(pc.mx), int(pc.rw) - 1);
   int qy0 = row0 - int(pc.my), qy1 = min(row0 + int(BY) - 1 + int(pc.my), int(sampleRow1) - 1);
   // No micropolygon reaches the footprint's occupancy tiles: the pixels are empty without
-  // reading their samples (nor, where outColor holds zeros already, writing their colour).
+  // reading their samples, nor writing their colour (the host hands outColor over as zeros).
   // The host clears only the samples of occupied tiles and of those within this footprint's
   // reach of one (Hider.cpp dilateTiles): a block that reads at all reads cleared samples.
   uint candidates = 0u;
@@ -131,7 +130,7 @@ void main() {
   for (uint ty = uint(qy0) / HIDE_TILE; ty <= uint(qy1) / HIDE_TILE; ++ty)
     for (uint tx = uint(qx0) / HIDE_TILE; tx <= uint(qx1) / HIDE_TILE; ++tx)
       candidates |= texelFetch(tileFlags, int(ty * tilesX + tx)).x;
-  if (candidates == 0u && pc.outputZeroed != 0u) {
+  if (candidates == 0u) {
 #if DEPTH
     for (uint k = 0u; k < BN; ++k)
       if (outValid[k]) outDepth[(oy0 + k / BX) * pc.outW + ox0 + k % BX] = uintBitsToFloat(0x7F800000u);

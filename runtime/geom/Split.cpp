@@ -345,9 +345,10 @@ struct DiceBand {
 
 // Cuts [0, 1] into bands of at most `most` micropolygons and at most `widest` of parameter,
 // each as wide as those allow. density[k]: micropolygons per unit of lattice segment k (of
-// density.size() equal segments), the densest raster spacing found anywhere along it. A band's
-// count is its densest segment's density times its width: dicing it evenly then keeps every
-// micropolygon edge of the band at most sqrt(ShadingRate) long (up to the lattice's resolution).
+// density.size() equal segments), the most its measure (edge length or area) asks for anywhere
+// along it. A band's count is its densest segment's density times its width: dicing it evenly
+// then keeps every micropolygon of the band within that measure (up to the lattice's
+// resolution).
 std::vector<DiceBand> diceBands(const std::vector<double>& density, uint32_t most, double widest) {
   std::vector<DiceBand> bands;
   const double n = double(density.size());
@@ -450,8 +451,8 @@ bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
             std::max(densityV[size_t(j)], std::hypot(b.x - a.x, b.y - a.y) / side);
       }
     }
-  // Grids of up to (most + 1)^2 vertices; a face that needs a single band in one direction
-  // gets longer bands in the other.
+  // Grids of up to (most + 1)^2 vertices, or longer in one direction where the other's bands
+  // come out shorter (below).
   const uint32_t maxPts = opt.maxGridPoints;
   uint32_t most = 1;
   while ((most + 2) * (most + 2) <= maxPts) ++most;

@@ -299,10 +299,10 @@ TEST(Split, OneSidedSphereMicropolygonsTrackProjectedArea) {
   SphereSplit one = splitBenchSphere(1, false);
   double ratio = double(micropolygons(one.grids)) / area;
   // Columns and rows of their own rates (crack-free tiles) still over-dice parts of the rim
-  // and the poles (a row's rate is its densest column's); the culled back half no longer
-  // doubles that.
-  EXPECT_GT(ratio, 0.8);
-  EXPECT_LT(ratio, 2.4);
+  // and the poles (a row's rate is its densest column's; 1.6 measured, the even rate per face
+  // gave 1.72); the culled back half no longer doubles that.
+  EXPECT_GT(ratio, 1.3);
+  EXPECT_LT(ratio, 1.8);
 }
 
 TEST(Primitive, PolygonsBecomeQuadsAndTriangles) {
@@ -460,7 +460,8 @@ TEST(Split, SphereMicropolygonsStayWithinTheShadingRate) {
     // One direction by edge length, the other by area (which one: the split's cheaper plan).
     EXPECT_LE(std::min(longestU, longestV), 1.03);
     EXPECT_LE(std::max(longestU, longestV), 1.55);
-    EXPECT_GT(total / double(mps), 0.4) << "and not needlessly fine";
+    // And not needlessly fine: 0.65 and 0.55 pixels on average measured.
+    EXPECT_GT(total / double(mps), 0.5);
   }
 }
 

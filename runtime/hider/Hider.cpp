@@ -62,7 +62,7 @@ struct FilterPush {
   int32_t rx0, ry0;
   uint32_t rw, sampleRow0, outRow0, outRows, outW, mx, my, xs, ys, seed;
   float xwidth, ywidth;
-  uint32_t jitter, outputZeroed;
+  uint32_t jitter;
 };
 
 constexpr size_t kStatsBytes = 32;
@@ -509,8 +509,7 @@ class HiderImpl final : public Hider {
                     opt_.seed,
                     opt_.xwidth,
                     opt_.ywidth,
-                    opt_.jitter ? 1u : 0u,
-                    1u};
+                    opt_.jitter ? 1u : 0u};
       vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, tileFlags, mpColour};
       dispatch2D(*cmd, filter, fb, &fp, sizeof(fp),
                  ceilDiv(uint64_t(ceilDiv(b.out1 - b.out0, kFilterBlockY)) *
