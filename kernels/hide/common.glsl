@@ -2,10 +2,12 @@
 // The host prepends "#define" lines for the options compiled into a pipeline.
 //
 // Micropolygon pool: one slot of 256 vertices per hidden grid (TSL_MAX_GRID_POINTS); a
-// micropolygon is named by its corner vertex v00 = slot * 256 + j * nu + i (slot = v00 >> 8). A vertex is 36 bytes in three buffers, so the coverage
-// test reads only the first:
+// micropolygon is named by its corner vertex v00 = slot * 256 + j * nu + i (slot = v00 >> 8).
+// A vertex is 36 bytes in three buffers, so the coverage test reads only the first:
 //   verts0[v] = (raster x, raster y, camera z, Ci.r), verts1[v] = (Ci.g, Ci.b, Oi.r, Oi.g),
-//   verts2[v] = Oi.b, all float bits.
+//   verts2[v] = Oi.b, all float bits; verts1 and verts2 are written only for grids that are
+//   smooth-shaded or transparent (project.comp). mpColour[v00] (a fourth buffer, RGBA32F): the
+//   constant colour of micropolygon v00.
 // gridInfo[slot] = (nu, nv, flags (TSL_GRID_* | HIDE_GRID_TRANSPARENT), micropolygon count).
 
 #include "include/tessera/shading_abi.h"
@@ -78,7 +80,7 @@ vec2 hideSamplePosition(int px, int py, uint s, uint xs, uint ys, uint seed, boo
 // The key's low word also says where the sample's colour is: with HIDE_KEY_OWN_COLOUR set, in
 // the band's sampleColor array (a smooth-shaded winner: raster.comp's first hit or
 // resolve.comp; a layered result of sample.comp, whose low word is just this bit); without it,
-// the winner is shaded "constant" and its colour is mpColour[name] (setup.comp). Names stay
+// the winner is shaded "constant" and its colour is mpColour[name] (project.comp). Names stay
 // below 2^30 (the pool's size is bounded by the binding range), so the bit is free. A low word
 // of all ones: no hit.
 #define HIDE_KEY_OWN_COLOUR 0x80000000u

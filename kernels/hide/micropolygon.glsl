@@ -110,7 +110,7 @@ bool hideCover(Micropolygon m, vec2 p, out vec4 w) {
 }
 
 // Ci of the micropolygon with corner v00 (grid width nu) at corner weights w (v00, v10, v01,
-// v11); setup.comp's mpColour is this at the constant weights 1/4.
+// v11); project.comp's mpColour is this at the constant weights 1/4.
 vec3 hideCornerColour(uint v00, uint nu, vec4 w) {
   uint v10 = v00 + 1u, v01 = v00 + nu, v11 = v01 + 1u;
   vec4 b00 = hideVerts1(v00), b10 = hideVerts1(v10), b01 = hideVerts1(v01), b11 = hideVerts1(v11);

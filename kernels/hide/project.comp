@@ -1,6 +1,14 @@
 #version 450
 // hide() step 1: copies the shaded grids of a batch into the hider's own pool, with P
-// projected to raster space. One workgroup per grid, one invocation per grid vertex.
+// projected to raster space, and records the constant colour of each micropolygon (the mean
+// of its corners' Ci, alpha 1, in mpColour[v00]), which the filter and the compositor fetch by
+// a sample key's name. One workgroup per grid, one invocation per grid vertex.
+// A vertex's Ci.gb and Oi (verts1, verts2) are only read for smooth-shaded or transparent
+// micropolygons: a grid that is "constant" and opaque before shading (TSL_GRID_OPAQUE) leaves
+// them unwritten (20 of the pool's 52 bytes a vertex, memory that a 1080p frame would touch
+// for the first time), unless pc.allVertexData (every micropolygon goes through the layered
+// compositor). The host's promise, not a reduction over the grid's vertices: two barriers a
+// workgroup cost more than the writes they saved on lavapipe.
 #include "include/tessera/shading_abi.h"
 #include "hide/common.glsl"
 
@@ -23,11 +31,18 @@ layout(std430, binding = 4) writeonly buffer Verts2 { float verts2[]; };
 // gridInfo[slot] as words (the host zeroed this batch's slots): x, y, w stored, the flags
 // (z) or-ed, with HIDE_GRID_TRANSPARENT from any vertex that is not opaque.
 layout(std430, binding = 5) buffer GridInfo { uint gridInfo[]; };
+layout(std430, binding = 6) writeonly buffer MpColour { vec4 mpColour[]; };
 
 layout(push_constant) uniform Push {
   vec4 row0, row1, row2, row3;  // cameraToRaster rows
-  uint firstGrid, numGrids, poolBase, pad;
+  uint firstGrid, numGrids, poolBase, allVertexData;
 } pc;
+
+vec3 pointCi(uint base) {
+  return vec3(texelFetch(points, int(base + TSL_ROW_CI * TSL_MAX_GRID_POINTS)).x,
+              texelFetch(points, int(base + (TSL_ROW_CI + 1u) * TSL_MAX_GRID_POINTS)).x,
+              texelFetch(points, int(base + (TSL_ROW_CI + 2u) * TSL_MAX_GRID_POINTS)).x);
+}
 
 void main() {
   uint g = gl_WorkGroupID.x;
@@ -48,9 +63,7 @@ void main() {
   vec4 P = vec4(texelFetch(points, int(base + TSL_ROW_P * TSL_MAX_GRID_POINTS)).x,
                 texelFetch(points, int(base + (TSL_ROW_P + 1u) * TSL_MAX_GRID_POINTS)).x,
                 texelFetch(points, int(base + (TSL_ROW_P + 2u) * TSL_MAX_GRID_POINTS)).x, 1.0);
-  vec3 Ci = vec3(texelFetch(points, int(base + TSL_ROW_CI * TSL_MAX_GRID_POINTS)).x,
-                 texelFetch(points, int(base + (TSL_ROW_CI + 1u) * TSL_MAX_GRID_POINTS)).x,
-                 texelFetch(points, int(base + (TSL_ROW_CI + 2u) * TSL_MAX_GRID_POINTS)).x);
+  vec3 Ci = pointCi(base);
   vec3 Oi = vec3(texelFetch(points, int(base + TSL_ROW_OI * TSL_MAX_GRID_POINTS)).x,
                  texelFetch(points, int(base + (TSL_ROW_OI + 1u) * TSL_MAX_GRID_POINTS)).x,
                  texelFetch(points, int(base + (TSL_ROW_OI + 2u) * TSL_MAX_GRID_POINTS)).x);
@@ -63,6 +76,18 @@ void main() {
   if (any(lessThan(Oi, vec3(HIDE_OPAQUE)))) atomicOr(gridInfo[slot * 4u + 2u], HIDE_GRID_TRANSPARENT);
   uint v = slot * HIDE_POOL_VERTS + k;
   verts0[v] = vec4(r, P.z, Ci.r);
-  verts1[v] = vec4(Ci.gb, Oi.rg);
-  verts2[v] = Oi.b;
+  const uint constantOpaque = TSL_GRID_CONSTANT_SHADING | TSL_GRID_OPAQUE;
+  if (pc.allVertexData != 0u || (grid.flags & constantOpaque) != constantOpaque) {
+    verts1[v] = vec4(Ci.gb, Oi.rg);
+    verts2[v] = Oi.b;
+  }
+  // The micropolygon whose corner (i, j) is this vertex (micropolygon.glsl hideCornerColour's
+  // weights and order).
+  uint i = k % grid.nu, j = k / grid.nu;
+  if (i + 1u < grid.nu && j + 1u < grid.nv) {
+    const vec4 q = vec4(0.25);
+    vec3 c = q.x * Ci + q.y * pointCi(base + 1u) + q.z * pointCi(base + grid.nu) +
+             q.w * pointCi(base + grid.nu + 1u);
+    mpColour[v] = vec4(c, 1.0);
+  }
 }

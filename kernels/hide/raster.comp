@@ -14,7 +14,7 @@
 // (closed opaque surfaces after culling) no sample is visited twice. No per-pixel candidate lists: the
 // cost is one set-up per micropolygon plus a few edge tests per covered stratum.
 // SMOOTH_RASTER 0 (no smooth-shaded opaque micropolygon in the frame): the loop only keeps
-// the nearest key; colours come by the key's name (mpColour, setup.comp),
+// the nearest key; colours come by the key's name (mpColour, project.comp),
 // so nothing is contested. SMOOTH_RASTER 1: as above for "constant" micropolygons, and smooth
 // ones set HIDE_KEY_OWN_COLOUR in their keys and store their colour on a first hit.
 // Defines from the host: XS, YS (PixelSamples), SPP = XS * YS, SMOOTH_RASTER.

@@ -4,8 +4,7 @@
 // micropolygons are rasterised straight from their rectangles (raster.comp); transparent
 // ones (some corner Oi < OPAQUE, or every one with pc.allLayered) are counted in every pixel
 // of their rectangle, for the per-pixel candidate lists of the layered compositor (prefix
-// sum, then scatter.comp). Records the constant colour of each kept micropolygon (mpColour)
-// and counts the smooth opaque ones (stats[5]: the host then picks the raster and filter
+// sum, then scatter.comp). Counts the smooth opaque ones (stats[5]: the host then picks the raster and filter
 // variants), and marks the occupancy tiles (common.glsl) its rectangle reaches. One invocation
 // per micropolygon slot.
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -19,10 +18,7 @@ layout(std430, binding = 5) buffer Counts { uint counts[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
 // Region rows [x, y] the slot's opaque micropolygons reach (x > y: none), for band_bin.comp.
 layout(std430, binding = 7) writeonly buffer SlotRows { uvec2 slotRows[]; };
-// Per micropolygon (indexed like rects): the colour of a "constant" one, the mean of its
-// corners' Ci with alpha 1, which the filter and the compositor fetch by the sample key's name.
-layout(std430, binding = 8) writeonly buffer MpColour { vec4 mpColour[]; };
-layout(std430, binding = 9) writeonly buffer TileFlags { uint tileFlags[]; };
+layout(std430, binding = 8) writeonly buffer TileFlags { uint tileFlags[]; };
 
 #include "hide/micropolygon.glsl"
 
@@ -86,7 +82,6 @@ void main() {
       if (transparent)
         for (uint y = l.y; y <= h.y; ++y)
           for (uint x = l.x; x <= h.x; ++x) atomicAdd(counts[y * uint(pc.rw) + x], 1u);
-      mpColour[v00] = vec4(hideCornerColour(v00, nu, vec4(0.25)), 1.0);
       tileLo = l / HIDE_TILE;
       tileHi = h / HIDE_TILE;
       visible = 1u;

@@ -18,14 +18,14 @@ namespace tessera::hider {
 namespace {
 
 constexpr uint32_t kPoolVerts = TSL_MAX_GRID_POINTS;  // vertex slots per pooled grid
-// Bytes per vertex in each of the three pool buffers (kernels/hide/common.glsl).
-constexpr size_t kVertexBytes[3] = {16, 16, 4};
+// Bytes per vertex in each of the pool buffers (kernels/hide/common.glsl).
+constexpr size_t kVertexBytes[4] = {16, 16, 4, 16};  // verts0-2, mpColour (common.glsl)
 // Variants of the filter's colour source (filter.comp COLOUR_SOURCE).
 enum ColourSource : uint32_t { kOwnColour = 0, kColourByName = 1, kColourMixed = 2 };
 
 struct ProjectPush {
   float rows[16];
-  uint32_t firstGrid, numGrids, poolBase, pad;
+  uint32_t firstGrid, numGrids, poolBase, allVertexData;
 };
 struct SetupPush {
   int32_t rx0, ry0, rw, rh;
@@ -105,11 +105,11 @@ class HiderImpl final : public Hider {
     regionH_ = (cropY1_ - cropY0_) + 2 * my_;
     int layers = std::clamp(opt_.maxLayers, 1, 32);
     std::string layersDef = "#define MAX_LAYERS " + std::to_string(layers) + "\n";
-    project_ =
-        kernel(ctx_, "hide/project.comp", "", 6, sizeof(ProjectPush),
-               {vk::BindingKind::Storage, vk::BindingKind::TexelR32f, vk::BindingKind::Storage,
-                vk::BindingKind::Storage, vk::BindingKind::Storage, vk::BindingKind::Storage});
-    setup_ = kernel(ctx_, "hide/setup.comp", "", 10, sizeof(SetupPush), poolKinds(10));
+    project_ = kernel(ctx_, "hide/project.comp", "", 7, sizeof(ProjectPush),
+                      {vk::BindingKind::Storage, vk::BindingKind::TexelR32f,
+                       vk::BindingKind::Storage, vk::BindingKind::Storage, vk::BindingKind::Storage,
+                       vk::BindingKind::Storage, vk::BindingKind::Storage});
+    setup_ = kernel(ctx_, "hide/setup.comp", "", 9, sizeof(SetupPush), poolKinds(9));
     bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
     bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
     const int spp = opt_.xsamples * opt_.ysamples;
@@ -166,6 +166,7 @@ class HiderImpl final : public Hider {
     ProjectPush push{};
     std::memcpy(push.rows, opt_.camera.cameraToRaster.data(), sizeof(push.rows));
     push.numGrids = batch.numGrids;
+    push.allVertexData = opt_.opaqueRaster ? 0u : 1u;  // every micropolygon is layered
     // project.comp or-s the flags into the batch's gridInfo entries.
     commands.fill(gridInfo_, size_t(slots_) * 16, size_t(batch.numGrids) * 16, 0);
     commands.barrier();
@@ -174,8 +175,8 @@ class HiderImpl final : public Hider {
       uint32_t n = std::min<uint32_t>(batch.numGrids - done, 65535u);
       push.firstGrid = batch.firstGrid + done;
       push.poolBase = slots_ + done;
-      vk::BufferRange bufs[] = {*batch.grids, *batch.points, verts_[0],
-                                verts_[1],    verts_[2],     gridInfo_};
+      vk::BufferRange bufs[] = {*batch.grids, *batch.points, verts_[0], verts_[1],
+                                verts_[2],    gridInfo_,     verts_[3]};
       commands.dispatch(*project_, bufs, &push, sizeof(push), n);
       done += n;
     }
@@ -205,7 +206,7 @@ class HiderImpl final : public Hider {
 
     // ---- pass 1: set up micropolygons, count them per pixel, prefix sum ----
     vk::Buffer rects = ctx_.createBuffer(numIds * 8, "hider.rects");
-    vk::Buffer mpColour = ctx_.createBuffer(numIds * 16, "hider.mpColour");
+    const vk::Buffer& mpColour = verts_[3];  // project.comp
     vk::Buffer offsets = ctx_.createBuffer((regionPixels + 1) * 4, "hider.offsets");
     vk::Buffer statsBuf = ctx_.createBuffer(kStatsBytes, "hider.stats");
     vk::Buffer rowOffsets = ctx_.createBuffer((size_t(rh) + 1) * 4, "hider.rowOffsets");
@@ -232,7 +233,7 @@ class HiderImpl final : public Hider {
                    slots_,
                    opt_.opaqueRaster ? 0u : 1u};
       vk::BufferRange sb[] = {verts_[0], verts_[1], verts_[2], gridInfo_, rects,
-                              offsets,   statsBuf,  slotRows,  mpColour,  tileFlags};
+                              offsets,   statsBuf,  slotRows,  tileFlags};
       dispatch2D(*cmd, *setup_, sb, &sp, sizeof(sp), numSlots);
       cmd->endPass();
       ctx_.submit(*cmd);
@@ -571,19 +572,20 @@ class HiderImpl final : public Hider {
     uint32_t cap =
         exact ? std::max<uint32_t>(slots, 1) : std::max<uint32_t>({slots, capacity_ * 2, 64});
     cap = std::min(cap, maxSlots_);
-    vk::Buffer verts[3];
-    for (int b = 0; b < 3; ++b)
-      verts[b] = ctx_.createBuffer(size_t(cap) * kPoolVerts * kVertexBytes[b], "hider.verts");
+    vk::Buffer verts[4];
+    for (int b = 0; b < 4; ++b)
+      verts[b] = ctx_.createBuffer(size_t(cap) * kPoolVerts * kVertexBytes[b],
+                                   b == 3 ? "hider.mpColour" : "hider.verts");
     vk::Buffer info = ctx_.createBuffer(size_t(cap) * 16, "hider.gridInfo");
     if (slots_ > 0) {
       commands.barrier();
-      for (int b = 0; b < 3; ++b)
+      for (int b = 0; b < 4; ++b)
         commands.copy(verts_[b], 0, verts[b], 0, size_t(slots_) * kPoolVerts * kVertexBytes[b]);
       commands.copy(gridInfo_, 0, info, 0, size_t(slots_) * 16);
       commands.barrier();
     }
     // The old buffers may still be read by recorded, unsubmitted work: keep them to resolve().
-    for (int b = 0; b < 3; ++b) {
+    for (int b = 0; b < 4; ++b) {
       if (verts_[b]) retired_.push_back(std::move(verts_[b]));
       verts_[b] = std::move(verts[b]);
     }
@@ -728,7 +730,7 @@ class HiderImpl final : public Hider {
   std::shared_ptr<vk::Pipeline> project_, setup_, scan_, scanAdd_, rowOffsets_, scatter_, sample_,
       raster_, rasterSmooth_, resolve_, resolveArgs_, contestList_, bandBin_, bandArgs_;
   std::shared_ptr<vk::Pipeline> filters_[3];  // by ColourSource
-  vk::Buffer verts_[3], gridInfo_;
+  vk::Buffer verts_[4], gridInfo_;            // the pool (common.glsl): verts0-2 and mpColour
   std::vector<vk::Buffer> retired_;
   uint32_t slots_ = 0, capacity_ = 0;
   HiderStats stats_;

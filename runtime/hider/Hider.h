@@ -28,12 +28,13 @@
 //   channels) hides what lies behind it; compositing stops when the accumulated opacity
 //   reaches 0.9999. Alpha = mean of the three opacity channels.
 //
-// Memory: hide() copies each grid into a pool (one 256-vertex slot per grid, 36 bytes per
-// vertex: raster x, y, camera z, Ci, Oi as floats), so micropolygon memory grows with the
-// frame (~9 KiB per grid; 32768 grids on lavapipe, whose bindings stop at 128 MiB, more on
-// GPUs) and hide() throws a clear vk::Error beyond that; samples are processed in
-// bands of pixel rows ("bucket rows") sized to HiderOptions::sampleMemoryBytes, so sample
-// memory is bounded whatever the image size and pixel samples.
+// Memory: hide() copies each grid into a pool (one 256-vertex slot per grid, 52 bytes per
+// vertex: raster x, y, camera z, Ci, Oi as floats and the constant colour of the micropolygon
+// it is the corner of; Ci.gb and Oi are written only for smooth or transparent grids), so
+// micropolygon memory grows with the frame (~13 KiB per grid; 32768 grids on lavapipe, whose
+// bindings stop at 128 MiB, more on GPUs) and hide() throws a clear vk::Error beyond that; samples
+// are processed in bands of pixel rows ("bucket rows") sized to HiderOptions::sampleMemoryBytes, so
+// sample memory is bounded whatever the image size and pixel samples.
 //
 // Passes of resolve() (kernels/hide, kernels/filter): setup (clip, cull, pixel rectangle of
 // each micropolygon, per-pixel counts of the transparent ones) -> prefix sum -> per band:

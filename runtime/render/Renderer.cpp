@@ -556,6 +556,7 @@ void Renderer::renderWorld(const state::World& world) {
       // Opaque before shading: the shaders leave Oi = Os, and Os is 1 (closed-surface culling).
       p.opaque = surf->opacityIsOs && (!atm || atm->opacityIsOs) && !p.primvar("Os") &&
                  a.opacity == std::array<float, 3>{1, 1, 1};
+      if (p.opaque) r.flags |= TSL_GRID_OPAQUE;
       r.prim = std::move(p);
       prims.push_back(std::move(r));
     }

@@ -124,13 +124,16 @@
 #define TSL_GRID_TWO_SIDED 2u
 #define TSL_GRID_HAS_N 4u /* N row holds user normals; else N = Ng on entry */
 /* ShadingInterpolation "constant": the hider gives each micropolygon the mean of its four
-   corners' Ci and Oi (kernels/hide/setup.comp's mpColour, micropolygon.glsl's hideShade);
+   corners' Ci and Oi (kernels/hide/project.comp's mpColour, micropolygon.glsl's hideShade);
    without it, "smooth" (Gouraud). */
 #define TSL_GRID_CONSTANT_SHADING 8u
 /* Cs (Os) is the same at every point: the kernel reads it from params[grid.constants]
    (params[grid.constants + 3]) instead of row CS (OS), which the dicer then does not write. */
 #define TSL_GRID_CS_CONSTANT 16u
 #define TSL_GRID_OS_CONSTANT 32u
+/* Oi is 1 at every point, known before shading (the shaders leave Oi = Os, and Os is 1): the
+   hider keeps no per-vertex colour or opacity of a grid that is also "constant". */
+#define TSL_GRID_OPAQUE 64u
 
 /* TslLight.flags */
 #define TSL_LIGHT_ON 1u
