@@ -10,7 +10,14 @@
 // micropolygons are all "constant", without layered pixels); 2, either, as the key says.
 // Defines from the host: FILTER (0 box, 1 triangle, 2 catmull-rom, 3 gaussian, 4 sinc,
 // 5 disk, 6 mitchell), XS and YS (PixelSamples), COLOUR_SOURCE, DEPTH (0: no display of the
-// frame asks for depth, outDepth is not written).
+// frame asks for depth, outDepth is not written), QUANTIZE (1 or 2: the colour is written as
+// the frame's display would store it, RGBA 8-bit quantized with its dither, see
+// quantizeRgba8; 1 where empty pixels quantize to 0 whatever the noise, so skipped blocks
+// leave the zeros the output starts as, 2 where they must be written: a compile-time choice,
+// because lavapipe runs the lane loops of stores under a branch that no lane takes).
+#ifndef QUANTIZE
+#define QUANTIZE 0
+#endif
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "hide/common.glsl"
 
@@ -20,10 +27,14 @@ layout(local_size_x = 64) in;
 layout(binding = 0) uniform samplerBuffer sampleColor;
 // Sample keys as two words, low first: depth is the high word (raster.comp, sample.comp).
 layout(binding = 1) uniform usamplerBuffer keys;
+#if QUANTIZE
+layout(std430, binding = 2) writeonly buffer OutBytes { uint outBytes[]; };  // R | G << 8 ...
+#else
 layout(std430, binding = 2) writeonly buffer OutColor { vec4 outColor[]; };
+#endif
 layout(std430, binding = 3) writeonly buffer OutDepth { float outDepth[]; };
 layout(binding = 4) uniform usamplerBuffer tileFlags;  // occupancy tiles (setup.comp)
-layout(binding = 5) uniform samplerBuffer mpColour;     // RGBA32F (setup.comp)
+layout(binding = 5) uniform samplerBuffer mpColour;     // RGBA32F (project.comp)
 
 vec4 sampleColourAt(uint at) {
 #if COLOUR_SOURCE == 0
@@ -49,7 +60,36 @@ layout(push_constant) uniform Push {
   uint xs, ys, seed;
   float xwidth, ywidth;
   uint jitter;
+  // QUANTIZE: RiQuantize "rgba" (one, min, max, dither amplitude), the displays' dither seed.
+  float qOne, qMin, qMax, qDither;
+  uint qSeed;
 } pc;
+
+// The displays' quantization (runtime/output/Display.cpp ditherNoise and prepare), bit for bit:
+// the same hash, the same float operations in the same order (precise: no fused multiply-add),
+// std::round's halves away from zero, std::clamp's comparisons.
+float ditherNoise(uint seed, uint pixel, uint channel) {
+  uint x = seed * 0x9E3779B1u ^ pixel * 0x85EBCA77u ^ (channel + 1u) * 0xC2B2AE3Du;
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return float(x >> 8) * (2.0 / 16777216.0) - 1.0;
+}
+uint quantizeChannel(float v, uint pixel, uint channel) {
+  precise float noise = pc.qDither != 0.0 ? pc.qDither * ditherNoise(pc.qSeed, pixel, channel) : 0.0;
+  precise float x = pc.qOne * v + noise;
+  precise float t = trunc(x);
+  precise float f = x - t;  // exact
+  if (abs(f) >= 0.5) t += sign(x);
+  float q = t < pc.qMin ? pc.qMin : (pc.qMax < t ? pc.qMax : t);
+  return isnan(q) ? 0u : uint(q);
+}
+uint quantizeRgba8(vec4 c, uint pixel) {
+  return quantizeChannel(c.r, pixel, 0u) | quantizeChannel(c.g, pixel, 1u) << 8 |
+         quantizeChannel(c.b, pixel, 2u) << 16 | quantizeChannel(c.a, pixel, 3u) << 24;
+}
 
 const float PI = 3.14159265358979;
 
@@ -131,6 +171,13 @@ void main() {
     for (uint tx = uint(qx0) / HIDE_TILE; tx <= uint(qx1) / HIDE_TILE; ++tx)
       candidates |= texelFetch(tileFlags, int(ty * tilesX + tx)).x;
   if (candidates == 0u) {
+#if QUANTIZE == 2
+    for (uint k = 0u; k < BN; ++k)
+      if (outValid[k]) {
+        uint o = (oy0 + k / BX) * pc.outW + ox0 + k % BX;
+        outBytes[o] = quantizeRgba8(vec4(0.0), o);
+      }
+#endif
 #if DEPTH
     for (uint k = 0u; k < BN; ++k)
       if (outValid[k]) outDepth[(oy0 + k / BX) * pc.outW + ox0 + k % BX] = uintBitsToFloat(0x7F800000u);
@@ -193,7 +240,12 @@ void main() {
     if (!outValid[k]) continue;
     uint ox = ox0 + k % BX, oy = oy0 + k / BX;
     uint o = oy * pc.outW + ox;
-    outColor[o] = wsum[k] != 0.0 ? sum[k] / wsum[k] : vec4(0.0);
+    vec4 colour = wsum[k] != 0.0 ? sum[k] / wsum[k] : vec4(0.0);
+#if QUANTIZE
+    outBytes[o] = quantizeRgba8(colour, o);
+#else
+    outColor[o] = colour;
+#endif
 #if DEPTH
     // Depth: the nearest sample of the pixel itself.
     float depth = uintBitsToFloat(0x7F800000u);

@@ -63,6 +63,8 @@ struct FilterPush {
   uint32_t rw, sampleRow0, outRow0, outRows, outW, mx, my, xs, ys, seed;
   float xwidth, ywidth;
   uint32_t jitter;
+  float qOne, qMin, qMax, qDither;  // HiderOptions::quantizeBytes (filter.comp QUANTIZE)
+  uint32_t qSeed;
 };
 
 constexpr size_t kStatsBytes = 32;
@@ -92,6 +94,8 @@ class HiderImpl final : public Hider {
                       "\" (box, triangle, catmull-rom, gaussian, sinc, disk, mitchell)");
     if (!(opt_.xwidth > 0) || !(opt_.ywidth > 0) || opt_.xwidth > 64 || opt_.ywidth > 64)
       throw vk::Error("hider: pixel filter widths must be in (0, 64]");
+    if (opt_.quantizeBytes && !(opt_.quantizeBytes->min >= 0 && opt_.quantizeBytes->max <= 255))
+      throw vk::Error("hider: quantized output must lie in [0, 255] (8-bit bytes)");
     cropX0_ = std::clamp(opt_.cropX0, 0, opt_.xres);
     cropY0_ = std::clamp(opt_.cropY0, 0, opt_.yres);
     cropX1_ = opt_.cropX1 < 0 ? opt_.xres : std::clamp(opt_.cropX1, cropX0_, opt_.xres);
@@ -136,7 +140,8 @@ class HiderImpl final : public Hider {
         "#define FILTER " + std::to_string(filterId_) + "\n#define XS " +
         std::to_string(opt_.xsamples) + "u\n#define YS " + std::to_string(opt_.ysamples) +
         "u\n#define BLOCK_X " + std::to_string(kFilterBlockX) + "u\n#define BLOCK_Y " +
-        std::to_string(kFilterBlockY) + "u\n#define DEPTH " + (opt_.depth ? "1" : "0") + "\n";
+        std::to_string(kFilterBlockY) + "u\n#define DEPTH " + (opt_.depth ? "1" : "0") +
+        "\n#define QUANTIZE " + std::to_string(quantizeVariant()) + "\n";
     // Built here: the variants of frames whose opaque micropolygons are all shaded "constant"
     // (the RISpec default). The smooth raster, its contest passes and the other filters are
     // built the first time a frame needs them.
@@ -356,13 +361,17 @@ class HiderImpl final : public Hider {
     // zeros, which empty blocks leave alone: fresh imported pages are zero and stay untouched
     // there, a device buffer is filled.
     bool colourZeroed = false;
-    vk::Buffer outColor = outputBuffer(image.rgba, pixels * 4, "hider.outColor", &colourZeroed);
+    const bool bytesOut = opt_.quantizeBytes.has_value();
+    vk::Buffer outColor =
+        bytesOut ? outputBuffer(image.rgba8, pixels * 4, "hider.outBytes", &colourZeroed)
+                 : outputBuffer(image.rgba, pixels * 4, "hider.outColor", &colourZeroed);
+    const size_t colourOutBytes = pixels * (bytesOut ? 4 : 16);
     vk::Buffer outDepth = opt_.depth ? outputBuffer(image.z, pixels, "hider.outDepth", nullptr)
                                      : ctx_.createBuffer(16, "hider.outDepth");  // unwritten
 
     auto cmd = ctx_.begin();
     if (!colourZeroed) {
-      cmd->fill(outColor, 0, pixels * 16, 0);
+      cmd->fill(outColor, 0, colourOutBytes, 0);
       cmd->barrier();
     }
     auto scatter = [&](uint32_t row0, uint32_t row1, uint32_t entryBase) {
@@ -378,6 +387,7 @@ class HiderImpl final : public Hider {
     };
     const vk::Pipeline& raster = rasterKernel(smoothRaster);
     const vk::Pipeline& filter = filterKernel(colourSource);
+    const HiderOptions::ByteQuantize q = opt_.quantizeBytes.value_or(HiderOptions::ByteQuantize{});
     if (lists && scatterOnce) scatter(0, rh, 0);
     // Per band, the grids whose opaque micropolygons reach it, so the raster pass of a band
     // runs only on those (lists of numBands x numSlots entries, where they fit).
@@ -510,7 +520,12 @@ class HiderImpl final : public Hider {
                     opt_.seed,
                     opt_.xwidth,
                     opt_.ywidth,
-                    opt_.jitter ? 1u : 0u};
+                    opt_.jitter ? 1u : 0u,
+                    q.one,
+                    q.min,
+                    q.max,
+                    q.dither,
+                    q.ditherSeed};
       vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, tileFlags, mpColour};
       dispatch2D(*cmd, filter, fb, &fp, sizeof(fp),
                  ceilDiv(uint64_t(ceilDiv(b.out1 - b.out0, kFilterBlockY)) *
@@ -525,7 +540,9 @@ class HiderImpl final : public Hider {
       }
     }
     ctx_.submit(*cmd);
-    if (!imported(outColor, image.rgba)) ctx_.download(outColor, image.rgba.data(), pixels * 16);
+    if (bytesOut ? !imported(outColor, image.rgba8) : !imported(outColor, image.rgba))
+      ctx_.download(outColor, bytesOut ? static_cast<void*>(image.rgba8.data()) : image.rgba.data(),
+                    colourOutBytes);
     if (opt_.depth && !imported(outDepth, image.z))
       ctx_.download(outDepth, image.z.data(), pixels * 4);
     ctx_.download(statsBuf, counters, kStatsBytes);
@@ -536,27 +553,29 @@ class HiderImpl final : public Hider {
   HiderStats stats() const override { return stats_; }
 
  private:
-  // A device buffer for `n` floats of output that `host` (resized to n here) receives: `host`
+  // A device buffer for `n` elements of output that `host` (resized to n here) receives: `host`
   // itself where the device imports host memory (large arrays: huge-page aligned), else a
   // buffer to download from.
   // *zeroed (where given): the buffer reads as zeros, `host` being a fresh allocation imported.
-  vk::Buffer outputBuffer(vk::HostArray<float>& host, size_t n, const char* name, bool* zeroed) {
+  template <class T>
+  vk::Buffer outputBuffer(vk::HostArray<T>& host, size_t n, const char* name, bool* zeroed) {
     const size_t align = ctx_.hostImportAlignment();
     vk::Buffer b;
     // A HostArray's fresh allocation reads as zero (HostVector.h: mapped pages or memset).
     const bool fresh = host.capacity() == 0;
     if (zeroed) *zeroed = false;
-    if (align != 0 && n * 4 >= (size_t(1) << 20)) {
-      const size_t bytes = (n * 4 + align - 1) / align * align;
-      host.reserve(bytes / 4);  // the imported range lies inside the array
+    if (align != 0 && n * sizeof(T) >= (size_t(1) << 20)) {
+      const size_t bytes = (n * sizeof(T) + align - 1) / align * align;
+      host.reserve(bytes / sizeof(T));  // the imported range lies inside the array
       host.resize(n);
       b = ctx_.importHostMemory(host.data(), bytes, name);
       if (zeroed) *zeroed = b && fresh;
     }
     host.resize(n);
-    return b ? std::move(b) : ctx_.createBuffer(n * 4, name);
+    return b ? std::move(b) : ctx_.createBuffer(n * sizeof(T), name);
   }
-  bool imported(const vk::Buffer& b, const vk::HostArray<float>& host) {
+  template <class T>
+  bool imported(const vk::Buffer& b, const vk::HostArray<T>& host) {
     return ctx_.map(b) == static_cast<const void*>(host.data());
   }
 
@@ -709,6 +728,14 @@ class HiderImpl final : public Hider {
     }
     return lazy(smooth ? rasterSmooth_ : raster_, "hide/raster.comp", 11, sizeof(RasterPush),
                 defines, std::move(kinds));
+  }
+  // filter.comp QUANTIZE: 0 floats; 1 bytes, where empty pixels are 0 whatever their noise
+  // (|dither| < 0.5, or 0.5 down to -1 clamped to min 0: Display.cpp's empty-pixel rule) and
+  // the filter leaves the zeros the output starts as; 2 bytes, empty pixels written too.
+  int quantizeVariant() const {
+    if (!opt_.quantizeBytes) return 0;
+    const HiderOptions::ByteQuantize& q = *opt_.quantizeBytes;
+    return (std::abs(q.dither) < 0.5f || q.dither == 0.5f) && q.min == 0 ? 1 : 2;
   }
   const vk::Pipeline& filterKernel(ColourSource source) {
     return lazy(

@@ -30,7 +30,7 @@
 //
 // Memory: hide() copies each grid into a pool (one 256-vertex slot per grid, 52 bytes per
 // vertex: raster x, y, camera z, Ci, Oi as floats and the constant colour of the micropolygon
-// it is the corner of; Ci.gb and Oi are written only for smooth or transparent grids), so
+// it is the corner of; Ci.gb and Oi only in grids that are smooth or not known opaque), so
 // micropolygon memory grows with the frame (~13 KiB per grid; 32768 grids on lavapipe, whose
 // bindings stop at 128 MiB, more on GPUs) and hide() throws a clear vk::Error beyond that; samples
 // are processed in bands of pixel rows ("bucket rows") sized to HiderOptions::sampleMemoryBytes, so
@@ -52,6 +52,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,17 @@ struct HiderOptions {
   // Whether resolve() fills Image::z. Without it (no display of the frame stores depth) the
   // filter skips its per-pixel depth pass and Image::z stays empty.
   bool depth = true;
+  // Colour quantized by the filter pass itself (RiQuantize "rgba" to 8 bits, RISpec order:
+  // round(one * v + dither * r) clamped to [min, max], r the displays' noise in [-1, 1) of the
+  // pixel and channel, see runtime/output/Display.cpp): resolve() then fills Image::rgba8
+  // instead of Image::rgba, and the frame's only display writes those bytes as they are: a
+  // float image of a 1080p frame is 33 MB of memory touched for the first time (0.15-2 ms per
+  // MiB on the CI VMs), the bytes 8 MB. min >= 0 and max <= 255.
+  struct ByteQuantize {
+    float one = 255, min = 0, max = 255, dither = 0.5f;
+    uint32_t ditherSeed = 0;
+  };
+  std::optional<ByteQuantize> quantizeBytes;
   // Called from resolve() as bands of bucket rows finish (fraction of output rows done, up
   // to 1); when set, each band is submitted on its own (for --progress).
   std::function<void(float)> progress;
@@ -117,6 +129,8 @@ struct Image {
   int originX = 0, originY = 0;  // crop origin in the full image
   vk::HostArray<float> rgba;     // resolve() has the GPU write these in place where it can
   vk::HostArray<float> z;
+  // With HiderOptions::quantizeBytes: 4 bytes a pixel, R G B A quantized (rgba stays empty).
+  vk::HostArray<uint8_t> rgba8;
 };
 
 struct HiderStats {

@@ -256,6 +256,19 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
   const size_t n = size_t(image.width) * image.height;
   if (z && image.z.size() < n)  // the hider was told no display stores depth
     throw OutputError("display \"" + spec.name + "\": the frame was rendered without depth");
+  if (!image.rgba8.empty()) {  // quantized by the frame's filter (bytesQuantize)
+    if (!bytesQuantize(spec) || image.rgba8.size() < n * 4)
+      throw OutputError("display \"" + spec.name +
+                        "\": the frame was quantized to 8-bit RGBA for another display");
+    PixelData out;
+    out.channels = {"R", "G", "B", "A"};
+    out.bits = 8;
+    out.quantized = true;
+    out.bytes.assign(image.rgba8.begin(), image.rgba8.begin() + n * 4);
+    return out;
+  }
+  if ((r || a) && image.rgba.size() < n * 4)
+    throw OutputError("display \"" + spec.name + "\": the frame has no colour image");
   PixelData out;
   if (r) out.channels.insert(out.channels.end(), {"R", "G", "B"});
   if (a) out.channels.push_back("A");
@@ -325,6 +338,22 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
   return out;
 }
 
+std::optional<Quantize> bytesQuantize(const DisplaySpec& spec) {
+  bool r = false, a = false, z = false;
+  if (!parseMode(spec.mode, &r, &a, &z) || !r || !a || z) return std::nullopt;
+  Format format;
+  try {
+    format = formatOf(spec.type);
+  } catch (const OutputError&) {
+    return std::nullopt;
+  }
+  if (format.oiioFormat == "openexr") return std::nullopt;  // floats
+  if (spec.exposure.gain != 1.0f || spec.exposure.gamma != 1.0f) return std::nullopt;
+  const Quantize q = spec.colorQuantize.value_or(Quantize{});
+  if (bitsFor(q) != 8) return std::nullopt;
+  return q;
+}
+
 DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
   DisplayResult result;
   // A module of the type on the display search path comes first; a type only it knows keeps
@@ -355,7 +384,17 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
     result.warnings.push_back("framebuffer display \"" + spec.name +
                               "\": no window system here, wrote " + path.string());
   }
-  PixelData data = prepare(image, spec, &result.warnings);
+  // A frame quantized by its filter (bytesQuantize): its bytes are the file's pixels.
+  const bool quantizedFrame = !image.rgba8.empty();
+  if (quantizedFrame && !bytesQuantize(spec))
+    throw OutputError("display \"" + spec.name +
+                      "\": the frame was quantized to 8-bit RGBA for another display");
+  PixelData data = quantizedFrame ? PixelData{} : prepare(image, spec, &result.warnings);
+  if (quantizedFrame) {
+    data.channels = {"R", "G", "B", "A"};
+    data.bits = 8;
+    data.quantized = true;
+  }
   if (image.width <= 0 || image.height <= 0)
     throw OutputError("display \"" + spec.name + "\": empty image");
 
@@ -394,7 +433,9 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
   // writer does no scaling or rounding of its own.
   vk::HostVector<uint16_t> u16;
   const void* pixels = data.values.data();
-  if (data.bits == 8) {
+  if (quantizedFrame) {
+    pixels = image.rgba8.data();
+  } else if (data.bits == 8) {
     pixels = data.bytes.data();
   } else if (data.bits == 16) {
     u16.assign(data.values.begin(), data.values.end());

@@ -54,9 +54,17 @@ struct DisplayResult {
   std::vector<std::string> warnings;  // for the user (framebuffer, dropped channels, ...)
 };
 
-// Writes `image` as `spec` says. Throws OutputError with a clear message (unknown type or
-// mode, directory not writable, OpenImageIO failure); no partial file is left behind.
+// Writes `image` as `spec` says (an image of rgba8 bytes only for a display bytesQuantize()
+// accepts, with the bytes quantized as it says). Throws OutputError with a clear message (unknown
+// type or mode, directory not writable, OpenImageIO failure); no partial file is left behind.
 DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec);
+
+// The quantization of a display that stores exactly 8-bit R, G, B, A from colour without an
+// exposure change (mode "rgba", a tiff/png/framebuffer type, colour Quantize of 8 bits or the
+// default): the frame's filter can then produce its bytes itself (hider::HiderOptions::
+// quantizeBytes with spec.ditherSeed), and writeDisplay() writes an Image's rgba8 as they are.
+// nullopt for every other display (or an unknown type or mode).
+std::optional<Quantize> bytesQuantize(const DisplaySpec& spec);
 
 // Whether a display of this type and mode writes a depth channel (modes z, rgbz, rgbaz; PNG
 // drops it beside colour), so the frame must filter depth (hider::HiderOptions::depth).

@@ -109,6 +109,31 @@ struct GridRec {
   int group;
 };
 
+// The frame's displays as the output module takes them (the default "ri.tif" where the RIB
+// names none): Quantize, Exposure and the dither seed from the options.
+std::vector<output::DisplaySpec> displaySpecs(const state::Options& opt, uint32_t frameNo) {
+  std::vector<state::DisplaySpec> displays = opt.displays;
+  if (displays.empty()) displays.push_back({"ri.tif", "file", "rgba", {}});
+  std::vector<output::DisplaySpec> specs;
+  for (const state::DisplaySpec& d : displays) {
+    output::DisplaySpec ds;
+    ds.name = d.name;
+    ds.type = d.type;
+    ds.mode = d.mode;
+    const state::QuantizeSpec& q = opt.quantizeRgba;
+    if (!(q.one == 255 && q.min == 0 && q.max == 255 && q.ditherAmplitude == 0.5f))
+      ds.colorQuantize = output::Quantize{q.one, q.min, q.max, q.ditherAmplitude};
+    const state::QuantizeSpec& z = opt.quantizeZ;
+    if (z.one != 0) ds.depthQuantize = output::Quantize{z.one, z.min, z.max, z.ditherAmplitude};
+    ds.exposure = {opt.exposureGain, opt.exposureGamma};
+    ds.fullWidth = opt.xres;
+    ds.fullHeight = opt.yres;
+    ds.ditherSeed = frameNo;
+    specs.push_back(std::move(ds));
+  }
+  return specs;
+}
+
 }  // namespace
 
 // Per-frame tables: strings, matrices, parameter blocks, lights.
@@ -354,6 +379,14 @@ void Renderer::renderWorld(const state::World& world) {
              std::any_of(opt.displays.begin(), opt.displays.end(), [](const state::DisplaySpec& d) {
                return output::displayStoresDepth(d.type, d.mode);
              });
+  // One 8-bit RGBA display: the filter quantizes (no float image, no host pass over it).
+  if (options_.writeDisplays && options_.quantizeOnDevice && !ho.depth) {
+    const std::vector<output::DisplaySpec> specs = displaySpecs(opt, uint32_t(world.frameNumber));
+    if (specs.size() == 1)
+      if (std::optional<output::Quantize> q = output::bytesQuantize(specs[0]))
+        ho.quantizeBytes = hider::HiderOptions::ByteQuantize{q->one, q->min, q->max, q->dither,
+                                                             specs[0].ditherSeed};
+  }
   // The hider's kernels (and below, the dice kernels) are built on other threads, as soon as
   // the context exists, while this one prepares, splits and links the shading groups:
   // pipeline creation is most of a small frame's time on lavapipe (spirv -> NIR -> LLVM), and
@@ -886,22 +919,7 @@ void Renderer::renderWorld(const state::World& world) {
     // Display modules on Option "searchpath" "display" come before the built-in writers (the
     // CLI sets this earlier too, for its preload; programs using the Renderer get it here).
     output::setDisplaySearchPath(state::searchDirectories(opt.searchPath("display"), {}));
-    std::vector<state::DisplaySpec> displays = opt.displays;
-    if (displays.empty()) displays.push_back({"ri.tif", "file", "rgba", {}});
-    for (const state::DisplaySpec& d : displays) {
-      output::DisplaySpec ds;
-      ds.name = d.name;
-      ds.type = d.type;
-      ds.mode = d.mode;
-      const state::QuantizeSpec& q = opt.quantizeRgba;
-      if (!(q.one == 255 && q.min == 0 && q.max == 255 && q.ditherAmplitude == 0.5f))
-        ds.colorQuantize = output::Quantize{q.one, q.min, q.max, q.ditherAmplitude};
-      const state::QuantizeSpec& z = opt.quantizeZ;
-      if (z.one != 0) ds.depthQuantize = output::Quantize{z.one, z.min, z.max, z.ditherAmplitude};
-      ds.exposure = {opt.exposureGain, opt.exposureGamma};
-      ds.fullWidth = opt.xres;
-      ds.fullHeight = opt.yres;
-      ds.ditherSeed = frameNo;
+    for (const output::DisplaySpec& ds : displaySpecs(opt, frameNo)) {
       try {
         output::DisplayResult r = output::writeDisplay(lastImage_, ds);
         for (const std::string& w : r.warnings)

@@ -21,8 +21,11 @@
 namespace tessera::render {
 
 struct RenderOptions {
-  bool progress = false;                        // percent complete on stderr as batches finish
-  bool writeDisplays = true;                    // false: keep the image in memory only (tests)
+  bool progress = false;      // percent complete on stderr as batches finish
+  bool writeDisplays = true;  // false: keep the image in memory only (tests)
+  // A frame whose only display stores 8-bit RGBA is quantized by the filter pass: lastImage()
+  // then holds those bytes (rgba8) instead of floats. false keeps the float image.
+  bool quantizeOnDevice = true;
   std::vector<std::string> shaderDirs;          // searched before the standard library (-I)
   std::vector<std::string> standardShaderDirs;  // empty: defaultStandardShaderDirs()
   uint32_t maxBatchGrids = 4096;

@@ -3,12 +3,16 @@
 // the RISpec formulas (shaders, filters, projection), never from renderer code.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 
 #include <unistd.h>
 
+#include "runtime/output/Display.h"
 #include "runtime/render/Renderer.h"
 #include "runtime/state/GraphicsState.h"
 #include "runtime/vk/testing/GpuTest.h"
@@ -30,6 +34,7 @@ Rendered render(const std::string& rib, bool writeDisplays = false) {
   Rendered out;
   render::RenderOptions ro;
   ro.writeDisplays = writeDisplays;
+  ro.quantizeOnDevice = false;  // the float image too (the tests read it)
   ro.standardShaderDirs = {TESSERA_TEST_SHADER_DIR};
   auto sink = [&](const rib::Diagnostic& d) {
     out.messages.push_back(rib::formatDiagnostic(d));
@@ -598,6 +603,107 @@ TEST_F(GpuTest, DepthIsFilteredOnlyForADisplayThatStoresIt) {
     }
   EXPECT_TRUE(std::filesystem::exists(dir / "rgba.tif"));
   EXPECT_TRUE(std::filesystem::exists(dir / "z.tif"));
+  std::filesystem::remove_all(dir);
+}
+
+// A frame whose only display stores 8-bit RGBA is quantized by the filter pass (no float
+// image): its bytes, and the file, are exactly those the display would make of the float image
+// (Exposure, Quantize with its dither noise per pixel and channel, crop window indices), for
+// opaque constant, smooth and transparent micropolygons alike.
+TEST_F(GpuTest, FilterQuantizesTheOnlyDisplayAsTheDisplayWould) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("tessera_quantize_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto run = [&](const std::string& rib, bool onDevice, hider::Image* image) {
+    render::RenderOptions ro;
+    ro.standardShaderDirs = {TESSERA_TEST_SHADER_DIR};
+    ro.quantizeOnDevice = onDevice;
+    size_t errors = 0;
+    auto sink = [&](const rib::Diagnostic& d) {
+      if (d.severity == rib::Severity::Error) ++errors;
+      ADD_FAILURE() << rib::formatDiagnostic(d);
+    };
+    render::Renderer renderer(vk::testing::gpuContext(), ro, sink);
+    state::GraphicsState gs(&renderer, sink);
+    rib::Reader reader(gs);
+    reader.setDiagnosticHandler(sink);
+    reader.readString(rib, "quantize.rib");
+    EXPECT_EQ(errors + renderer.errorCount(), 0u);
+    *image = renderer.lastImage();
+  };
+  auto bytesOf = [](const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::vector<char>(std::istreambuf_iterator<char>(f), {});
+  };
+  struct Case {
+    std::string options, world;
+    output::DisplaySpec spec;  // as the renderer makes it (the float image is quantized so)
+  };
+  const std::string sphere = R"(
+      LightSource "ambientlight" 1 "intensity" [0.1]
+      LightSource "distantlight" 2 "intensity" [0.9] "from" [-1 1 -1] "to" [0 0 0]
+      Color [0.8 0.3 0.2]
+      Surface "plastic"
+      Sphere 1 -1 1 360)";
+  std::vector<Case> cases(3);
+  cases[0].world = sphere;  // default Quantize: dither 0.5, empty pixels stay 0
+  cases[1].options = "Quantize \"rgba\" 200 10 240 1\nCropWindow 0.1 0.8 0.2 0.9\n";
+  cases[1].world = sphere;  // noise on empty pixels too, clamped to [10, 240], cropped
+  cases[1].spec.colorQuantize = output::Quantize{200, 10, 240, 1};
+  cases[2].world = R"(
+      ShadingInterpolation "smooth"
+      Surface "matte"
+      LightSource "ambientlight" 1 "intensity" [1]
+      Color [0.2 0.9 0.4]
+      Sphere 1 -1 1 360
+      Opacity [0.5 0.5 0.5]
+      Color [0.9 0.1 0.1]
+      Translate 0.5 0 -1.5
+      Sphere 0.6 -0.6 0.6 360)";
+  for (size_t i = 0; i < cases.size(); ++i) {
+    Case& c = cases[i];
+    std::string files[2];
+    hider::Image images[2];
+    for (int onDevice = 0; onDevice < 2; ++onDevice) {
+      files[onDevice] =
+          (dir / ("case" + std::to_string(i) + "_" + std::to_string(onDevice) + ".tif")).string();
+      run("FrameBegin 7\nDisplay \"" + files[onDevice] + "\" \"file\" \"rgba\"\n" + c.options +
+              "Format 96 72 1\nProjection \"perspective\" \"fov\" [30]\nPixelSamples 4 4\n"
+              "PixelFilter \"gaussian\" 2 2\nTranslate 0 0 4\nWorldBegin\n" +
+              c.world + "\nWorldEnd\nFrameEnd\n",
+          onDevice != 0, &images[onDevice]);
+    }
+    const hider::Image& floats = images[0];
+    const hider::Image& device = images[1];
+    const size_t n = size_t(device.width) * device.height;
+    ASSERT_EQ(device.width, floats.width) << i;
+    ASSERT_EQ(device.height, floats.height) << i;
+    EXPECT_EQ(device.width, i == 1 ? 67 : 96) << i;  // 96 x (0.8 - 0.1), rounded up
+    EXPECT_TRUE(device.rgba.empty()) << i;
+    ASSERT_EQ(device.rgba8.size(), n * 4) << i;
+    ASSERT_EQ(floats.rgba.size(), n * 4) << i;
+    c.spec.name = files[0];
+    c.spec.type = "file";
+    c.spec.mode = "rgba";
+    c.spec.fullWidth = 96;
+    c.spec.fullHeight = 72;
+    c.spec.ditherSeed = 7;
+    output::PixelData expected = output::prepare(floats, c.spec);
+    ASSERT_EQ(expected.bytes.size(), n * 4) << i;
+    size_t differing = 0, covered = 0;
+    for (size_t k = 0; k < n * 4; ++k) differing += expected.bytes[k] != device.rgba8[k];
+    for (size_t p = 0; p < n; ++p) covered += floats.rgba[p * 4 + 3] > 0.5f;
+    EXPECT_EQ(differing, 0u) << "case " << i;
+    EXPECT_GT(covered, n / 8) << i;  // the spheres are in the picture
+    if (i == 1) {  // dither 1 reaches the empty pixels: no byte of them is 0 (min 10)
+      EXPECT_EQ(std::count(device.rgba8.begin(), device.rgba8.end(), uint8_t(0)), 0) << i;
+    }
+    EXPECT_EQ(bytesOf(files[0]), bytesOf(files[1])) << "case " << i;
+    // The bytes are for this display only.
+    output::DisplaySpec rgb = c.spec;
+    rgb.mode = "rgb";
+    EXPECT_THROW(output::prepare(device, rgb), output::OutputError);
+  }
   std::filesystem::remove_all(dir);
 }
 
