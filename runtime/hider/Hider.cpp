@@ -362,6 +362,7 @@ class HiderImpl final : public Hider {
     // there, a device buffer is filled.
     bool colourZeroed = false;
     const bool bytesOut = opt_.quantizeBytes.has_value();
+    if (bytesOut) image.rgba8Quantize = *opt_.quantizeBytes;
     vk::Buffer outColor =
         bytesOut ? outputBuffer(image.rgba8, pixels * 4, "hider.outBytes", &colourZeroed)
                  : outputBuffer(image.rgba, pixels * 4, "hider.outColor", &colourZeroed);

@@ -129,8 +129,10 @@ struct Image {
   int originX = 0, originY = 0;  // crop origin in the full image
   vk::HostArray<float> rgba;     // resolve() has the GPU write these in place where it can
   vk::HostArray<float> z;
-  // With HiderOptions::quantizeBytes: 4 bytes a pixel, R G B A quantized (rgba stays empty).
+  // With HiderOptions::quantizeBytes: 4 bytes a pixel, R G B A quantized (rgba stays empty),
+  // and the quantization they have.
   vk::HostArray<uint8_t> rgba8;
+  HiderOptions::ByteQuantize rgba8Quantize;
 };
 
 struct HiderStats {

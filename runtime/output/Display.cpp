@@ -212,6 +212,10 @@ void preloadDisplayModule(const std::string& type) {
   }
 }
 
+namespace {
+bool holdsBytesFor(const hider::Image& image, const DisplaySpec& spec);
+}  // namespace
+
 PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
                   std::vector<std::string>* warnings) {
   Format format;
@@ -257,7 +261,7 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
   if (z && image.z.size() < n)  // the hider was told no display stores depth
     throw OutputError("display \"" + spec.name + "\": the frame was rendered without depth");
   if (!image.rgba8.empty()) {  // quantized by the frame's filter (bytesQuantize)
-    if (!bytesQuantize(spec) || image.rgba8.size() < n * 4)
+    if (!holdsBytesFor(image, spec))
       throw OutputError("display \"" + spec.name +
                         "\": the frame was quantized to 8-bit RGBA for another display");
     PixelData out;
@@ -338,6 +342,17 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
   return out;
 }
 
+namespace {
+// Whether `image` holds the bytes `spec` would write (its rgba8, quantized for this display).
+bool holdsBytesFor(const hider::Image& image, const DisplaySpec& spec) {
+  const std::optional<Quantize> q = bytesQuantize(spec);
+  const hider::HiderOptions::ByteQuantize& iq = image.rgba8Quantize;
+  return q && q->one == iq.one && q->min == iq.min && q->max == iq.max && q->dither == iq.dither &&
+         spec.ditherSeed == iq.ditherSeed &&
+         image.rgba8.size() >= size_t(image.width) * image.height * 4;
+}
+}  // namespace
+
 std::optional<Quantize> bytesQuantize(const DisplaySpec& spec) {
   bool r = false, a = false, z = false;
   if (!parseMode(spec.mode, &r, &a, &z) || !r || !a || z) return std::nullopt;
@@ -386,7 +401,7 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
   }
   // A frame quantized by its filter (bytesQuantize): its bytes are the file's pixels.
   const bool quantizedFrame = !image.rgba8.empty();
-  if (quantizedFrame && !bytesQuantize(spec))
+  if (quantizedFrame && !holdsBytesFor(image, spec))
     throw OutputError("display \"" + spec.name +
                       "\": the frame was quantized to 8-bit RGBA for another display");
   PixelData data = quantizedFrame ? PixelData{} : prepare(image, spec, &result.warnings);

@@ -703,6 +703,9 @@ TEST_F(GpuTest, FilterQuantizesTheOnlyDisplayAsTheDisplayWould) {
     output::DisplaySpec rgb = c.spec;
     rgb.mode = "rgb";
     EXPECT_THROW(output::prepare(device, rgb), output::OutputError);
+    output::DisplaySpec otherSeed = c.spec;  // nor the same display with another dither
+    otherSeed.ditherSeed = 8;
+    EXPECT_THROW(output::prepare(device, otherSeed), output::OutputError);
   }
   std::filesystem::remove_all(dir);
 }
