@@ -7,8 +7,9 @@
 // micropolygons: a grid that is "constant" and opaque before shading (TSL_GRID_OPAQUE) leaves
 // them unwritten (20 of the pool's 52 bytes a vertex, memory that a 1080p frame would touch
 // for the first time), unless pc.allVertexData (every micropolygon goes through the layered
-// compositor). The host's promise, not a reduction over the grid's vertices: two barriers a
-// workgroup cost more than the writes they saved on lavapipe.
+// compositor). The host's promise, not a reduction over the grid's vertices: the two
+// barriers a workgroup of that made the pass 15% slower on the 400 spheres (lavapipe switches
+// coroutines at each).
 #include "include/tessera/shading_abi.h"
 #include "hide/common.glsl"
 
