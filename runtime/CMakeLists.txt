@@ -1,3 +1,3 @@
 # vk: compute core; state/geom/render: graphics state, primitives, frame loop;
-# hider/output: sampling, filtering, displays; cli: the tessera command.
-tessera_subdirs(vk hider output state geom render cli)
+# hider/output: sampling, filtering, displays; cli: the tessera command; util: host threads.
+tessera_subdirs(util vk hider output state geom render cli)

@@ -12,6 +12,7 @@
 #include "runtime/render/Renderer.h"
 #include "runtime/state/GraphicsState.h"
 #include "runtime/state/SearchPath.h"
+#include "runtime/util/Parallel.h"
 #include "runtime/vk/Context.h"
 #include "tessera/rib/Reader.h"
 
@@ -53,7 +54,7 @@ class LazyRenderer : public tessera::state::WorldRenderer {
       // (on the critical path) by the whole load.
       std::vector<std::string> types;
       for (const auto& d : w.options.displays) types.push_back(d.type);
-      preload_ = std::async(std::launch::async, [context = context_, types] {
+      preload_ = tessera::hostAsync([context = context_, types] {
         try {
           context.get();
         } catch (...) {
@@ -88,7 +89,7 @@ class LazyRenderer : public tessera::state::WorldRenderer {
   }
   std::shared_future<std::unique_ptr<tessera::vk::Context>> owned_;
   std::shared_future<tessera::vk::Context*> context_;
-  std::future<void> preload_;
+  tessera::HostFuture<void> preload_;
   std::unique_ptr<tessera::render::Renderer> renderer_;
   tessera::render::RenderOptions options_;
   tessera::state::DiagnosticSink sink_;
@@ -153,8 +154,12 @@ int main(int argc, char** argv) {
       else
         sink(d);
     };
-    // Starts the Vulkan context (Context::createAsync trims the driver loading first, before
-    // any other thread exists).
+    // The threads the frame loop hands work to start before the Vulkan driver loads: one
+    // created while it loads waits for the dynamic loader's lock until it is done (40-60 ms on
+    // lavapipe; runtime/util/Parallel.h). The driver's environment is set before any of them.
+    tessera::vk::Context::trimDriverLoading();
+    tessera::startHostThreads(4);
+    // Starts the Vulkan context.
     LazyRenderer renderer(co, ro, renderSink, stats);
     for (const std::string& f : files) {
       tessera::state::GraphicsState gs(&renderer, sink);

@@ -391,11 +391,11 @@ void Renderer::renderWorld(const state::World& world) {
   // the context exists, while this one prepares, splits and links the shading groups:
   // pipeline creation is most of a small frame's time on lavapipe (spirv -> NIR -> LLVM), and
   // the driver builds in parallel. Nothing before the link needs the context.
-  std::future<std::unique_ptr<hider::Hider>> hiderReady =
-      std::async(std::launch::async,
-                 [context = context_, ho] { return hider::Hider::create(*context.get(), ho); });
+  // (Host threads: see runtime/util/Parallel.h for why not std::async.)
+  HostFuture<std::unique_ptr<hider::Hider>> hiderReady =
+      hostAsync([context = context_, ho] { return hider::Hider::create(*context.get(), ho); });
   std::optional<geom::DiceKernels> dicer;
-  std::future<void> dicerReady;
+  HostFuture<void> dicerReady;
   std::vector<std::string> dirs = library_.searchDirs(opt.shaderPath, world.sourceFile);
   Frame fr;
   fr.intern("");
@@ -600,7 +600,7 @@ void Renderer::renderWorld(const state::World& world) {
   {
     std::array<bool, geom::kNumFamilies> families{};
     for (const PrimRecord& r : prims) families[size_t(r.prim.family)] = true;
-    dicerReady = std::async(std::launch::async, [&dicer, families, context = context_] {
+    dicerReady = hostAsync([&dicer, families, context = context_] {
       dicer.emplace(*context.get());
       for (int f = 0; f < geom::kNumFamilies; ++f)
         if (families[size_t(f)]) dicer->pipeline(geom::Family(f));
@@ -682,10 +682,12 @@ void Renderer::renderWorld(const state::World& world) {
     auto build = [&context](std::vector<uint32_t> code, std::string name) {
       return context.pipeline(sl::shadingGroupPipeline(std::move(name), std::move(code)));
     };
-    std::future<std::shared_ptr<vk::Pipeline>> prologue;
+    HostFuture<std::shared_ptr<vk::Pipeline>> prologue;
     if (!prologueSpirv.empty())
-      prologue = std::async(std::launch::async, build, std::move(prologueSpirv),
-                            "shade " + g.surface->name + " (uniform prologue)");
+      prologue = hostAsync([&build, code = std::move(prologueSpirv),
+                            name = "shade " + g.surface->name + " (uniform prologue)"]() mutable {
+        return build(std::move(code), std::move(name));
+      });
     g.pipeline = build(std::move(spirv), "shade " + g.surface->name);
     if (prologue.valid()) g.prologue = prologue.get();
   }
