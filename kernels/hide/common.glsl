@@ -6,8 +6,8 @@
 // A vertex is 36 bytes in three buffers, so the coverage test reads only the first:
 //   verts0[v] = (raster x, raster y, camera z, Ci.r), verts1[v] = (Ci.g, Ci.b, Oi.r, Oi.g),
 //   verts2[v] = Oi.b, all float bits; verts1 and verts2 are written only for grids that are
-//   smooth-shaded or transparent (project.comp). mpColour[v00] (a fourth buffer, RGBA32F): the
-//   constant colour of micropolygon v00.
+//   smooth-shaded or not known to be opaque (project.comp, TSL_GRID_OPAQUE). mpColour[v00] (a
+//   fourth buffer, RGBA32F): the constant colour of micropolygon v00.
 // gridInfo[slot] = (nu, nv, flags (TSL_GRID_* | HIDE_GRID_TRANSPARENT), micropolygon count).
 
 #include "include/tessera/shading_abi.h"

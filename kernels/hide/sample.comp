@@ -26,7 +26,7 @@ layout(std430, binding = 5) readonly buffer Entries { uint entries[]; };
 layout(std430, binding = 6) buffer SampleColor { vec4 sampleColor[]; };
 layout(std430, binding = 7) buffer Keys { uint64_t keys[]; };
 layout(std430, binding = 8) buffer Stats { uint stats[]; };
-// The constant colours of "constant" micropolygons (setup.comp), for the raster's winner.
+// The constant colours of "constant" micropolygons (project.comp), for the raster's winner.
 layout(binding = 9) uniform samplerBuffer mpColour;  // RGBA32F
 
 #include "hide/micropolygon.glsl"

@@ -4,9 +4,9 @@
 // micropolygons are rasterised straight from their rectangles (raster.comp); transparent
 // ones (some corner Oi < OPAQUE, or every one with pc.allLayered) are counted in every pixel
 // of their rectangle, for the per-pixel candidate lists of the layered compositor (prefix
-// sum, then scatter.comp). Counts the smooth opaque ones (stats[5]: the host then picks the raster and filter
-// variants), and marks the occupancy tiles (common.glsl) its rectangle reaches. One invocation
-// per micropolygon slot.
+// sum, then scatter.comp). Counts the smooth opaque ones (stats[5]: the host then picks the
+// raster and filter variants), and marks the occupancy tiles (common.glsl) its rectangle
+// reaches. One invocation per micropolygon slot.
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "include/tessera/shading_abi.h"
 #include "hide/common.glsl"

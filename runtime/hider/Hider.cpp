@@ -645,24 +645,29 @@ class HiderImpl final : public Hider {
   static std::vector<std::pair<uint32_t, uint32_t>> clearRuns(const std::vector<uint8_t>& touched,
                                                               uint32_t tilesX, uint32_t row0,
                                                               uint32_t row1, uint32_t rw) {
-    constexpr uint32_t kMergeGap = 64, kMostRuns = 4096;  // pixels; fills
-    std::vector<std::pair<uint32_t, uint32_t>> runs;
+    constexpr uint32_t kMergeGap = 64, kMostRuns = 4096;       // pixels; fills
+    std::vector<std::pair<uint32_t, uint32_t>> runs, columns;  // columns: of one tile row
     for (uint32_t y = row0; y < row1; ++y) {
-      const uint8_t* row = &touched[size_t(y / kTile) * tilesX];
-      for (uint32_t tx = 0; tx < tilesX;) {
-        if (!row[tx]) {
-          ++tx;
-          continue;
+      if (y == row0 || y % kTile == 0) {  // the touched columns of this row's tile row
+        columns.clear();
+        const uint8_t* row = &touched[size_t(y / kTile) * tilesX];
+        for (uint32_t tx = 0; tx < tilesX;) {
+          if (!row[tx]) {
+            ++tx;
+            continue;
+          }
+          uint32_t end = tx;
+          while (end < tilesX && row[end]) ++end;
+          columns.push_back({tx * kTile, std::min(end * kTile, rw)});
+          tx = end;
         }
-        uint32_t end = tx;
-        while (end < tilesX && row[end]) ++end;
-        const uint32_t p0 = (y - row0) * rw + tx * kTile;
-        const uint32_t p1 = (y - row0) * rw + std::min(end * kTile, rw);
+      }
+      for (const auto& [x0, x1] : columns) {
+        const uint32_t p0 = (y - row0) * rw + x0, p1 = (y - row0) * rw + x1;
         if (!runs.empty() && p0 <= runs.back().second + kMergeGap)
           runs.back().second = p1;
         else
           runs.push_back({p0, p1});
-        tx = end;
       }
       if (runs.size() > kMostRuns) return {{0u, (row1 - row0) * rw}};
     }
@@ -731,12 +736,12 @@ class HiderImpl final : public Hider {
                 defines, std::move(kinds));
   }
   // filter.comp QUANTIZE: 0 floats; 1 bytes, where empty pixels are 0 whatever their noise
-  // (|dither| < 0.5, or 0.5 down to -1 clamped to min 0: Display.cpp's empty-pixel rule) and
-  // the filter leaves the zeros the output starts as; 2 bytes, empty pixels written too.
+  // (ByteQuantize::zeroIgnoresNoise, min 0) and the filter leaves the zeros the output starts
+  // as; 2 bytes, empty pixels written too.
   int quantizeVariant() const {
     if (!opt_.quantizeBytes) return 0;
     const HiderOptions::ByteQuantize& q = *opt_.quantizeBytes;
-    return (std::abs(q.dither) < 0.5f || q.dither == 0.5f) && q.min == 0 ? 1 : 2;
+    return HiderOptions::ByteQuantize::zeroIgnoresNoise(q.dither, q.min) && q.min == 0 ? 1 : 2;
   }
   const vk::Pipeline& filterKernel(ColourSource source) {
     return lazy(

@@ -106,6 +106,13 @@ struct HiderOptions {
   struct ByteQuantize {
     float one = 255, min = 0, max = 255, dither = 0.5f;
     uint32_t ditherSeed = 0;
+    // Whether a value of 0 quantizes alike whatever the noise r in [-1, 1), round(dither * r)
+    // clamped to [min, ...]: |dither| < 0.5 rounds it to 0, and dither 0.5 reaches -0.5 at
+    // most, which rounds to -1 and clamps to a non-negative min as 0 does. Empty pixels then
+    // need no noise (Display.cpp) and, where min is 0, no write (filter.comp QUANTIZE 1).
+    static bool zeroIgnoresNoise(float dither, float min) {
+      return (dither < 0.5f && dither > -0.5f) || (dither == 0.5f && min >= 0);
+    }
   };
   std::optional<ByteQuantize> quantizeBytes;
   // Called from resolve() as bands of bucket rows finish (fraction of output rows done, up

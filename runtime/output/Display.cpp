@@ -213,7 +213,7 @@ void preloadDisplayModule(const std::string& type) {
 }
 
 namespace {
-bool holdsBytesFor(const hider::Image& image, const DisplaySpec& spec);
+PixelData rgba8Layout(const hider::Image& image, const DisplaySpec& spec);
 }  // namespace
 
 PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
@@ -261,13 +261,7 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
   if (z && image.z.size() < n)  // the hider was told no display stores depth
     throw OutputError("display \"" + spec.name + "\": the frame was rendered without depth");
   if (!image.rgba8.empty()) {  // quantized by the frame's filter (bytesQuantize)
-    if (!holdsBytesFor(image, spec))
-      throw OutputError("display \"" + spec.name +
-                        "\": the frame was quantized to 8-bit RGBA for another display");
-    PixelData out;
-    out.channels = {"R", "G", "B", "A"};
-    out.bits = 8;
-    out.quantized = true;
+    PixelData out = rgba8Layout(image, spec);
     out.bytes.assign(image.rgba8.begin(), image.rgba8.begin() + n * 4);
     return out;
   }
@@ -290,11 +284,10 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
     return std::clamp(std::round(x), q.min, q.max);
   };
   // Empty pixels (RGBA all zero: most of a frame around a lone object) quantize to one value
-  // whatever the dither noise (in [-1, 1)) when it cannot round 0 away from it: |dither| <
-  // 0.5 rounds to 0, and dither 0.5 (the default) reaches -0.5 at most, which rounds to -1 and
-  // clamps to a non-negative min like 0 does. Exposure keeps 0 at 0 (pow(0, 1/gamma)).
-  const bool emptyConstant = colorQ.one != 0 && (std::abs(colorQ.dither) < 0.5f ||
-                                                 (colorQ.dither == 0.5f && colorQ.min >= 0));
+  // whatever the dither noise where it cannot round 0 away from it. Exposure keeps 0 at 0
+  // (pow(0, 1/gamma)).
+  const bool emptyConstant = colorQ.one != 0 && hider::HiderOptions::ByteQuantize::zeroIgnoresNoise(
+                                                    colorQ.dither, colorQ.min);
   const float emptyValue = std::clamp(0.0f, colorQ.min, colorQ.max);
   // One pass over pixels (not samples): exposure, then quantize, per channel, straight into
   // the file's type for 8 bits (a float copy of a 1080p image is 33 MB of fresh memory).
@@ -343,13 +336,21 @@ PixelData prepare(const hider::Image& image, const DisplaySpec& spec,
 }
 
 namespace {
-// Whether `image` holds the bytes `spec` would write (its rgba8, quantized for this display).
-bool holdsBytesFor(const hider::Image& image, const DisplaySpec& spec) {
+// The channels of a frame quantized by its filter (Image::rgba8), without the bytes; throws
+// unless they are the bytes `spec` would write (quantized for this display, whole).
+PixelData rgba8Layout(const hider::Image& image, const DisplaySpec& spec) {
   const std::optional<Quantize> q = bytesQuantize(spec);
   const hider::HiderOptions::ByteQuantize& iq = image.rgba8Quantize;
-  return q && q->one == iq.one && q->min == iq.min && q->max == iq.max && q->dither == iq.dither &&
-         spec.ditherSeed == iq.ditherSeed &&
-         image.rgba8.size() >= size_t(image.width) * image.height * 4;
+  if (!(q && q->one == iq.one && q->min == iq.min && q->max == iq.max && q->dither == iq.dither &&
+        spec.ditherSeed == iq.ditherSeed &&
+        image.rgba8.size() >= size_t(image.width) * image.height * 4))
+    throw OutputError("display \"" + spec.name +
+                      "\": the frame was quantized to 8-bit RGBA for another display");
+  PixelData out;
+  out.channels = {"R", "G", "B", "A"};
+  out.bits = 8;
+  out.quantized = true;
+  return out;
 }
 }  // namespace
 
@@ -401,15 +402,8 @@ DisplayResult writeDisplay(const hider::Image& image, const DisplaySpec& spec) {
   }
   // A frame quantized by its filter (bytesQuantize): its bytes are the file's pixels.
   const bool quantizedFrame = !image.rgba8.empty();
-  if (quantizedFrame && !holdsBytesFor(image, spec))
-    throw OutputError("display \"" + spec.name +
-                      "\": the frame was quantized to 8-bit RGBA for another display");
-  PixelData data = quantizedFrame ? PixelData{} : prepare(image, spec, &result.warnings);
-  if (quantizedFrame) {
-    data.channels = {"R", "G", "B", "A"};
-    data.bits = 8;
-    data.quantized = true;
-  }
+  PixelData data =
+      quantizedFrame ? rgba8Layout(image, spec) : prepare(image, spec, &result.warnings);
   if (image.width <= 0 || image.height <= 0)
     throw OutputError("display \"" + spec.name + "\": empty image");
 

@@ -53,11 +53,16 @@ class HostThreads {
     }
     std::thread(&HostThreads::loop, this, std::move(task)).detach();
   }
-  // Starts threads until `n` are idle.
+  // Starts threads until `n` are idle; returns when they are.
   void start(size_t n) {
-    std::lock_guard lock(mutex_);
+    std::unique_lock lock(mutex_);
     for (; idle_ + starting_ < n; ++starting_)
       std::thread(&HostThreads::loop, this, nullptr).detach();
+    ready_.wait(lock, [&] { return starting_ == 0; });
+  }
+  size_t idle() {  // threads waiting for work, no task handed to them yet (tests)
+    std::lock_guard lock(mutex_);
+    return idle_ - queue_.size();
   }
 
  private:
@@ -65,7 +70,7 @@ class HostThreads {
     for (;;) {
       if (task) task();
       std::unique_lock lock(mutex_);
-      if (!task) --starting_;
+      if (!task && --starting_ == 0) ready_.notify_all();
       task = nullptr;
       ++idle_;
       wake_.wait(lock, [&] { return !queue_.empty(); });
@@ -75,13 +80,14 @@ class HostThreads {
     }
   }
   std::mutex mutex_;
-  std::condition_variable wake_;
+  std::condition_variable wake_, ready_;
   std::deque<std::function<void()>> queue_;
   size_t idle_ = 0, starting_ = 0;
 };
 }  // namespace detail
 
-// Starts `n` idle host threads now, for hostAsync and forEachPart to use later.
+// Starts host threads until `n` are idle, for hostAsync and forEachPart to use later, and
+// returns when they are.
 inline void startHostThreads(size_t n) {
   detail::HostThreads::get().start(n);
 }

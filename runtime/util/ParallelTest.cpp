@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -40,6 +41,29 @@ TEST(HostThreads, WorkRunsAtOnceOffTheCallingThread) {
   EXPECT_EQ(begun.load(), 3);
   EXPECT_EQ(ids.size(), 3u);
   EXPECT_EQ(ids.count(std::this_thread::get_id()), 0u);
+}
+
+// Threads started ahead, and those that finished their work, take later work: no thread is
+// created for it (creating one is what waits for the loader's lock while a driver loads).
+TEST(HostThreads, IdleThreadsTakeLaterWork) {
+  auto threads = [] {
+    size_t n = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/task"))
+      ++n;
+    return n;
+  };
+  auto untilIdle = [](size_t n) {  // the last task's thread goes back to waiting
+    auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (detail::HostThreads::get().idle() < n && std::chrono::steady_clock::now() < until)
+      std::this_thread::yield();
+  };
+  startHostThreads(2);  // returns when they wait for work
+  const size_t before = threads();
+  for (int i = 0; i < 20; ++i) {
+    hostAsync([] {}).get();
+    untilIdle(2);
+  }
+  EXPECT_EQ(threads(), before);
 }
 
 // Work that waits for other work (the frame loop's pipelines wait for the context) gets a

@@ -30,11 +30,12 @@ struct Rendered {
   float at(int x, int y, int c) const { return image.rgba[size_t(y * image.width + x) * 4 + c]; }
 };
 
-Rendered render(const std::string& rib, bool writeDisplays = false) {
+// quantizeOnDevice false: the float image too (the tests read it) where a display is written.
+Rendered render(const std::string& rib, bool writeDisplays = false, bool quantizeOnDevice = false) {
   Rendered out;
   render::RenderOptions ro;
   ro.writeDisplays = writeDisplays;
-  ro.quantizeOnDevice = false;  // the float image too (the tests read it)
+  ro.quantizeOnDevice = quantizeOnDevice;
   ro.standardShaderDirs = {TESSERA_TEST_SHADER_DIR};
   auto sink = [&](const rib::Diagnostic& d) {
     out.messages.push_back(rib::formatDiagnostic(d));
@@ -614,23 +615,6 @@ TEST_F(GpuTest, FilterQuantizesTheOnlyDisplayAsTheDisplayWould) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("tessera_quantize_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  auto run = [&](const std::string& rib, bool onDevice, hider::Image* image) {
-    render::RenderOptions ro;
-    ro.standardShaderDirs = {TESSERA_TEST_SHADER_DIR};
-    ro.quantizeOnDevice = onDevice;
-    size_t errors = 0;
-    auto sink = [&](const rib::Diagnostic& d) {
-      if (d.severity == rib::Severity::Error) ++errors;
-      ADD_FAILURE() << rib::formatDiagnostic(d);
-    };
-    render::Renderer renderer(vk::testing::gpuContext(), ro, sink);
-    state::GraphicsState gs(&renderer, sink);
-    rib::Reader reader(gs);
-    reader.setDiagnosticHandler(sink);
-    reader.readString(rib, "quantize.rib");
-    EXPECT_EQ(errors + renderer.errorCount(), 0u);
-    *image = renderer.lastImage();
-  };
   auto bytesOf = [](const std::filesystem::path& p) {
     std::ifstream f(p, std::ios::binary);
     return std::vector<char>(std::istreambuf_iterator<char>(f), {});
@@ -667,11 +651,14 @@ TEST_F(GpuTest, FilterQuantizesTheOnlyDisplayAsTheDisplayWould) {
     for (int onDevice = 0; onDevice < 2; ++onDevice) {
       files[onDevice] =
           (dir / ("case" + std::to_string(i) + "_" + std::to_string(onDevice) + ".tif")).string();
-      run("FrameBegin 7\nDisplay \"" + files[onDevice] + "\" \"file\" \"rgba\"\n" + c.options +
+      Rendered r = render(
+          "FrameBegin 7\nDisplay \"" + files[onDevice] + "\" \"file\" \"rgba\"\n" + c.options +
               "Format 96 72 1\nProjection \"perspective\" \"fov\" [30]\nPixelSamples 4 4\n"
               "PixelFilter \"gaussian\" 2 2\nTranslate 0 0 4\nWorldBegin\n" +
               c.world + "\nWorldEnd\nFrameEnd\n",
-          onDevice != 0, &images[onDevice]);
+          true, onDevice != 0);
+      EXPECT_EQ(r.errors, 0u);
+      images[onDevice] = std::move(r.image);
     }
     const hider::Image& floats = images[0];
     const hider::Image& device = images[1];
