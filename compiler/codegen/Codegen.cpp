@@ -82,6 +82,40 @@ std::string u32(uint32_t v) {
   return std::to_string(v) + "u";
 }
 
+// The shading globals main() loads only where the kernel reads them (TSL_GLOBAL_*,
+// shading_abi.h): the dicer leaves the rows no kernel of the frame reads unwritten.
+struct OptionalGlobal {
+  const char* var;
+  const char* load;
+  uint32_t bit;
+};
+constexpr OptionalGlobal kOptionalGlobals[] = {{"g_dPdu", "tsl_rv(TSL_ROW_DPDU)", TSL_GLOBAL_DPDU},
+                                               {"g_dPdv", "tsl_rv(TSL_ROW_DPDV)", TSL_GLOBAL_DPDV},
+                                               {"g_u", "tsl_rf(TSL_ROW_U)", TSL_GLOBAL_U},
+                                               {"g_v", "tsl_rf(TSL_ROW_V)", TSL_GLOBAL_V},
+                                               {"g_du", "tsl_rf(TSL_ROW_DU)", TSL_GLOBAL_DU},
+                                               {"g_dv", "tsl_rf(TSL_ROW_DV)", TSL_GLOBAL_DV},
+                                               {"g_s", "tsl_rf(TSL_ROW_S)", TSL_GLOBAL_S},
+                                               {"g_t", "tsl_rf(TSL_ROW_T)", TSL_GLOBAL_T}};
+std::string optionalGlobalLoad(const OptionalGlobal& g) {
+  return "  " + std::string(g.var) + " = " + g.load + ";\n";
+}
+std::string optionalGlobalLoads() {
+  std::string s;
+  for (const OptionalGlobal& g : kOptionalGlobals) s += optionalGlobalLoad(g);
+  return s;
+}
+// Occurrences of the identifier `id` in `code` (not as part of a longer identifier).
+size_t identifierCount(const std::string& code, const std::string& id) {
+  auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  size_t n = 0;
+  for (size_t at = code.find(id); at != std::string::npos; at = code.find(id, at + id.size()))
+    if ((at == 0 || !word(code[at - 1])) &&
+        (at + id.size() == code.size() || !word(code[at + id.size()])))
+      ++n;
+  return n;
+}
+
 bool lightGlobal(const std::string& n) {
   return n == "P" || n == "Ps" || n == "L" || n == "Cl" || n == "Ol";
 }
@@ -158,12 +192,25 @@ class Gen {
     for (auto& s : moduleVars_) header += s;
     std::string helpers = helperFunctions();
     std::string prelude = preludeFor(helpers + all + header);
+    std::string body = prelude + helpers + all;
+    // An optional global that nothing but its load in main() mentions is not loaded (text, as
+    // generated: a mention that only writes it counts as a read, which is safe).
+    uint32_t globalsRead = 0;
+    for (const OptionalGlobal& g : kOptionalGlobals) {
+      const std::string load = optionalGlobalLoad(g);
+      const size_t at = body.find(load);
+      if (at == std::string::npos || identifierCount(body, g.var) > 1)
+        globalsRead |= g.bit;
+      else
+        body.erase(at, load.size());
+    }
     if (g_.queries) {
       *g_.queries = queries_.queries();
       g_.queries->uniforms.gridWords = gridWords_;
       g_.queries->uniforms.lightWords = lightWords_;
+      g_.queries->globalsRead = globalsRead;
     }
-    return header + prelude + helpers + all;
+    return header + body;
   }
 
  private:
@@ -2457,11 +2504,8 @@ class Gen {
         "  g_P = tsl_rv(TSL_ROW_P);\n"
         "  g_Ng = tsl_rv(TSL_ROW_NG);\n"
         "  if ((tsl_grid.flags & TSL_GRID_FLIP_NORMALS) != 0u) g_Ng = -g_Ng;\n"
-        "  g_N = (tsl_grid.flags & TSL_GRID_HAS_N) != 0u ? tsl_rv(TSL_ROW_N) : g_Ng;\n"
-        "  g_dPdu = tsl_rv(TSL_ROW_DPDU);\n  g_dPdv = tsl_rv(TSL_ROW_DPDV);\n"
-        "  g_u = tsl_rf(TSL_ROW_U);\n  g_v = tsl_rf(TSL_ROW_V);\n"
-        "  g_du = tsl_rf(TSL_ROW_DU);\n  g_dv = tsl_rf(TSL_ROW_DV);\n"
-        "  g_s = tsl_rf(TSL_ROW_S);\n  g_t = tsl_rf(TSL_ROW_T);\n"
+        "  g_N = (tsl_grid.flags & TSL_GRID_HAS_N) != 0u ? tsl_rv(TSL_ROW_N) : g_Ng;\n" +
+        optionalGlobalLoads() +
         // Constant Cs / Os come with the grid (the dicer writes no row for them); dPdtime is
         // zero until grids move (shading_abi.h).
         "  g_Cs = (tsl_grid.flags & TSL_GRID_CS_CONSTANT) != 0u ? tsl_pv(tsl_grid.constants)\n"

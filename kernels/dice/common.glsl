@@ -3,6 +3,9 @@
 // (layout of kernels/include/tessera/shading_abi.h). One 256-wide workgroup dices one grid;
 // invocation k is grid vertex k = j * nu + i. Layout of the buffers: runtime/geom/DiceAbi.h.
 layout(local_size_x = 256) in;
+#ifndef DICE_GLOBALS
+#define DICE_GLOBALS TSL_GLOBALS_ALL
+#endif
 
 // The grid descriptors and primitive records are read as texel buffers (R32UI): lavapipe
 // gathers a texel fetch for all lanes at once but loads storage buffers lane by lane, and
@@ -74,14 +77,33 @@ void writeGlobals(Grid g, uint k, float u, float v, vec3 P, vec3 dPdu, vec3 dPdv
   // (TSL_GRID_CS_CONSTANT). Stores dominate dicing.
   put3(g, TSL_ROW_P, k, P);
   put3(g, TSL_ROW_NG, k, Ng);
+  // The other globals only where a kernel of the frame reads them (DICE_GLOBALS, the union
+  // of the shading groups' GroupQueries::globalsRead): plastic reads none of them, and their
+  // ten stores were a quarter of dicing a sphere.
+#if (DICE_GLOBALS & TSL_GLOBAL_DPDU) != 0
   put3(g, TSL_ROW_DPDU, k, dPdu);
+#endif
+#if (DICE_GLOBALS & TSL_GLOBAL_DPDV) != 0
   put3(g, TSL_ROW_DPDV, k, dPdv);
+#endif
+#if (DICE_GLOBALS & TSL_GLOBAL_U) != 0
   put(g, TSL_ROW_U, k, u);
+#endif
+#if (DICE_GLOBALS & TSL_GLOBAL_V) != 0
   put(g, TSL_ROW_V, k, v);
+#endif
+#if (DICE_GLOBALS & TSL_GLOBAL_DU) != 0
   put(g, TSL_ROW_DU, k, (g.u1 - g.u0) / float(max(g.nu, 2u) - 1u));
+#endif
+#if (DICE_GLOBALS & TSL_GLOBAL_DV) != 0
   put(g, TSL_ROW_DV, k, (g.v1 - g.v0) / float(max(g.nv, 2u) - 1u));
+#endif
+#if (DICE_GLOBALS & TSL_GLOBAL_S) != 0
   put(g, TSL_ROW_S, k, u);
+#endif
+#if (DICE_GLOBALS & TSL_GLOBAL_T) != 0
   put(g, TSL_ROW_T, k, v);
+#endif
   // dPdtime: the shading kernel takes zero (no grid moves yet), so its row is not written.
 }
 

@@ -20,9 +20,11 @@ struct Diced {
   Vec3 at3(uint32_t row, uint32_t k) const { return {at(row, k), at(row + 1, k), at(row + 2, k)}; }
 };
 
-// Dices one grid of `prim` over the full parameter range.
+// Dices one grid of `prim` over the full parameter range, writing the optional globals
+// `globals`; the point block starts filled with `fill`.
 Diced dice(vk::Context& ctx, const Primitive& prim, uint32_t nu, uint32_t nv,
-           uint32_t numRows = TSL_ROW_BUILTIN_COUNT, GridDesc g = {}) {
+           uint32_t numRows = TSL_ROW_BUILTIN_COUNT, GridDesc g = {},
+           uint32_t globals = TSL_GLOBALS_ALL, float fill = 0.0f) {
   std::vector<uint32_t> words;
   uint32_t base = packPrimitive(prim, builtinRows(prim), &words);
   g.nu = nu;
@@ -31,8 +33,8 @@ Diced dice(vk::Context& ctx, const Primitive& prim, uint32_t nu, uint32_t nv,
   std::vector<uint32_t> grids(dg.begin(), dg.end());
   auto gb = vk::testing::upload(grids);
   auto pb = vk::testing::upload(words);
-  vk::Buffer points = ctx.createBuffer(numRows * TSL_MAX_GRID_POINTS * 4);
-  DiceKernels kernels(ctx);
+  vk::Buffer points = vk::testing::upload(std::vector<float>(numRows * TSL_MAX_GRID_POINTS, fill));
+  DiceKernels kernels(ctx, globals);
   auto cl = ctx.begin();
   kernels.record(*cl, prim.family, gb, 0, 1, points, pb);
   ctx.submit(*cl);
@@ -219,6 +221,34 @@ TEST_F(GpuTest, SubrangeGridsShareEdges) {
   for (uint32_t j = 0; j < 5; ++j) {
     Vec3 pa = a.at3(TSL_ROW_P, j * 6 + 5), pb = b.at3(TSL_ROW_P, j * 6);
     EXPECT_NEAR(length(pa - pb), 0, 1e-6);
+  }
+}
+
+// A dicer told which optional globals the frame's kernels read writes only their rows; P and
+// Ng are the same either way.
+TEST_F(GpuTest, DicerWritesOnlyTheGlobalsAsked) {
+  Primitive p = quadric(QuadricType::Sphere, {2, -1, 2, 270}, Matrix::translate(0, 0, 5));
+  const float kUnwritten = -12345.0f;
+  Diced all = dice(ctx(), p, 9, 7, TSL_ROW_BUILTIN_COUNT, {}, TSL_GLOBALS_ALL, kUnwritten);
+  Diced some =
+      dice(ctx(), p, 9, 7, TSL_ROW_BUILTIN_COUNT, {}, TSL_GLOBAL_DV | TSL_GLOBAL_S, kUnwritten);
+  const struct {
+    uint32_t row, components, bit;
+  } optional[] = {{TSL_ROW_DPDU, 3, TSL_GLOBAL_DPDU}, {TSL_ROW_DPDV, 3, TSL_GLOBAL_DPDV},
+                  {TSL_ROW_U, 1, TSL_GLOBAL_U},       {TSL_ROW_V, 1, TSL_GLOBAL_V},
+                  {TSL_ROW_DU, 1, TSL_GLOBAL_DU},     {TSL_ROW_DV, 1, TSL_GLOBAL_DV},
+                  {TSL_ROW_S, 1, TSL_GLOBAL_S},       {TSL_ROW_T, 1, TSL_GLOBAL_T}};
+  for (uint32_t k = 0; k < 9 * 7; ++k) {
+    for (uint32_t row : {TSL_ROW_P, TSL_ROW_NG})
+      for (uint32_t c = 0; c < 3; ++c) ASSERT_EQ(some.at(row + c, k), all.at(row + c, k));
+    for (const auto& o : optional)
+      for (uint32_t c = 0; c < o.components; ++c) {
+        ASSERT_NE(all.at(o.row + c, k), kUnwritten) << "row " << o.row;
+        if (o.bit & (TSL_GLOBAL_DV | TSL_GLOBAL_S))
+          ASSERT_EQ(some.at(o.row + c, k), all.at(o.row + c, k)) << "row " << o.row;
+        else
+          ASSERT_EQ(some.at(o.row + c, k), kUnwritten) << "row " << o.row;
+      }
   }
 }
 

@@ -27,6 +27,7 @@
 #include "runtime/geom/Primitive.h"
 #include "runtime/geom/Split.h"
 #include "runtime/vk/Context.h"
+#include "tessera/shading_abi.h"
 
 namespace tessera::geom {
 
@@ -54,12 +55,17 @@ uint32_t packPrimitive(const Primitive& prim, const std::vector<RowBinding>& row
 std::array<uint32_t, kDiceGridWords> packDiceGrid(const GridDesc& g, uint32_t dataBase,
                                                   uint32_t primBase, bool flipNormals);
 
-// The GLSL source of a family's dice kernel (shading_abi.h + common.glsl + <family>.comp).
-std::string diceKernelSource(Family f);
+// The GLSL source of a family's dice kernel (shading_abi.h + common.glsl + <family>.comp),
+// writing the optional globals `globals` (TSL_GLOBAL_* bits).
+std::string diceKernelSource(Family f, uint32_t globals = TSL_GLOBALS_ALL);
 
 class DiceKernels {
  public:
-  explicit DiceKernels(vk::Context& ctx) : ctx_(ctx) {}
+  // `globals` (TSL_GLOBAL_* bits): the optional shading globals the grids' kernels read
+  // (sl::GroupQueries::globalsRead, united over the frame's groups); the others' rows are left
+  // unwritten. P, Ng and the primitive variables are always written.
+  explicit DiceKernels(vk::Context& ctx, uint32_t globals = TSL_GLOBALS_ALL)
+      : ctx_(ctx), globals_(globals & TSL_GLOBALS_ALL) {}
   // Compiled (SPIR-V cache on disk) and memoised; throws vk::Error on a build failure.
   const vk::Pipeline& pipeline(Family f);
   // Dices grids [first, first + count) of `grids`, all of family f, into `points`.
@@ -68,6 +74,7 @@ class DiceKernels {
 
  private:
   vk::Context& ctx_;
+  uint32_t globals_;
   std::shared_ptr<vk::Pipeline> pipelines_[kNumFamilies];
 };
 

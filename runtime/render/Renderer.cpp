@@ -597,15 +597,8 @@ void Renderer::renderWorld(const state::World& world) {
   st.primitives = prims.size();
   st.hostMs["prepare"] += msSince(t0);
 
-  {
-    std::array<bool, geom::kNumFamilies> families{};
-    for (const PrimRecord& r : prims) families[size_t(r.prim.family)] = true;
-    dicerReady = hostAsync([&dicer, families, context = context_] {
-      dicer.emplace(*context.get());
-      for (int f = 0; f < geom::kNumFamilies; ++f)
-        if (families[size_t(f)]) dicer->pipeline(geom::Family(f));
-    });
-  }
+  std::array<bool, geom::kNumFamilies> families{};
+  for (const PrimRecord& r : prims) families[size_t(r.prim.family)] = true;
   // ---- Split ----
   t0 = Clock::now();
   std::vector<GridRec> grids;
@@ -642,6 +635,11 @@ void Renderer::renderWorld(const state::World& world) {
   std::vector<bool> used(groups.size(), false);
   for (const GridRec& g : grids) used[size_t(g.group)] = true;
   auto internFn = [&](const std::string& s) { return fr.intern(s); };
+  struct LinkedGroup {
+    std::vector<uint32_t> shading, prologue;
+  };
+  std::vector<LinkedGroup> linked(groups.size());
+  uint32_t globalsRead = 0;  // TSL_GLOBAL_* bits of the groups' kernels
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     if (!used[gi]) continue;
     Group& g = groups[gi];
@@ -667,15 +665,28 @@ void Renderer::renderWorld(const state::World& world) {
         std::fclose(f);
       }
     }
-    std::vector<uint32_t> prologueSpirv;
-    std::vector<uint32_t> spirv =
-        sl::linkGroupSpirv(desc, internFn, &error, &g.queries, &prologueSpirv);
-    if (spirv.empty()) {
+    linked[gi].shading =
+        sl::linkGroupSpirv(desc, internFn, &error, &g.queries, &linked[gi].prologue);
+    if (linked[gi].shading.empty()) {
       g.failed = true;
       report(rib::Severity::Error, {world.sourceFile, 0},
              "shading group (surface \"" + g.surface->name + "\") failed to build: " + error);
       continue;
     }
+    globalsRead |= g.queries.globalsRead;
+  }
+  // The dice kernels write the rows of the globals some group reads (built on another thread
+  // as soon as the context exists, meanwhile the shading groups' pipelines on this one).
+  dicerReady = hostAsync([&dicer, families, globalsRead, context = context_] {
+    dicer.emplace(*context.get(), globalsRead);
+    for (int f = 0; f < geom::kNumFamilies; ++f)
+      if (families[size_t(f)]) dicer->pipeline(geom::Family(f));
+  });
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    Group& g = groups[gi];
+    if (!used[gi] || g.failed) continue;
+    std::vector<uint32_t> spirv = std::move(linked[gi].shading);
+    std::vector<uint32_t> prologueSpirv = std::move(linked[gi].prologue);
     // Pipelines are memoised by SPIR-V in the context; the prologue's kernel is built on
     // another core meanwhile.
     vk::Context& context = ctx();  // (waits for it the first time)

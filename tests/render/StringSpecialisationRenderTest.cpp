@@ -1,6 +1,7 @@
 // Instance specialisation through the renderer: primitives whose shader instances differ only
 // in a string parameter that a string operation reads get their own shading groups (kernels
-// with the value folded), and so do light instances of one light shader.
+// with the value folded), and so do light instances of one light shader. Also: the dicer
+// writes the globals that any of a frame's groups reads.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -396,6 +397,47 @@ TEST_F(StringRender, PrintfOfAPrimitiveSplitIntoGridsIsTheSameEveryRun) {
   ASSERT_GT(a.stats.grids, 4u);
   EXPECT_EQ(size_t(std::count(a.printed.begin(), a.printed.end(), '\n')), a.stats.shadedPoints);
   EXPECT_EQ(a.printed, b.printed);
+}
+
+// The dicer writes the rows of the optional globals (u, t, dPdu here) that some group of the
+// frame reads, though the frame's first group reads none of them.
+TEST_F(StringRender, GlobalsReadByAnyGroupOfTheFrameAreDiced) {
+  writeShader("flat", R"(surface flat() { Ci = color(0.25, 0.5, 0.75); Oi = 1; })");
+  writeShader("uvs", R"(surface uvs() { Ci = color(u, t, 0.5 * length(dPdu)); Oi = 1; })");
+  // Orthographic 64 x 32 over [-2, 2] x [-1, 1]: "flat" on the left half, then a bilinear
+  // patch on the right half with u = x / 2 (pixel x: u = (x + 0.5 - 32) / 32) and v = t from
+  // the top (y = 1) down, dPdu = (2, 0, 0).
+  Rendered r = render(R"(
+    Format 64 32 1
+    Projection "orthographic"
+    ScreenWindow -2 2 -1 1
+    PixelSamples 4 4
+    PixelFilter "box" 1 1
+    ShadingInterpolation "smooth"
+    WorldBegin
+      Translate 0 0 5
+      AttributeBegin
+        Surface "flat"
+        Polygon "P" [-2 -1 0  0 -1 0  0 1 0  -2 1 0]
+      AttributeEnd
+      AttributeBegin
+        Surface "uvs"
+        Patch "bilinear" "P" [0 1 0  2 1 0  0 -1 0  2 -1 0]
+      AttributeEnd
+    WorldEnd)");
+  ASSERT_EQ(r.image.width, 64);
+  for (int y = 1; y < 31; ++y) {
+    for (int x = 1; x < 31; ++x) {
+      ASSERT_NEAR(r.at(x, y, 0), 0.25f, 1e-6) << x << "," << y;
+      ASSERT_NEAR(r.at(x, y, 2), 0.75f, 1e-6) << x << "," << y;
+    }
+    for (int x = 33; x < 63; ++x) {
+      // Jittered samples average to the pixel centre within a small fraction of a pixel.
+      ASSERT_NEAR(r.at(x, y, 0), (x + 0.5 - 32) / 32, 0.01) << x << "," << y;
+      ASSERT_NEAR(r.at(x, y, 1), (y + 0.5) / 32, 0.01) << x << "," << y;
+      ASSERT_NEAR(r.at(x, y, 2), 1.0, 1e-4) << x << "," << y;
+    }
+  }
 }
 
 }  // namespace

@@ -123,6 +123,49 @@ TEST(StandardShaders, GroupsLinkAndValidate) {
   expectValidGroup(g3);  // no lights at all
 }
 
+// A group's kernel loads from the point block only the optional globals its code reads
+// (GroupQueries::globalsRead): the dicer leaves the other rows unwritten.
+TEST(StandardShaders, GroupsReadOnlyTheOptionalGlobalsTheirCodeUses) {
+  auto plastic = compileStandard("plastic"), dist = compileStandard("distantlight");
+  ASSERT_TRUE(plastic && dist);
+  std::vector<Diagnostic> diags;
+  CompileOptions co;
+  co.buildSpirv = false;
+  auto uvs =
+      compileSource("surface uvs() { Ci = color(u, t, length(dPdu)); }", "uvs.sl", co, diags);
+  ASSERT_TRUE(uvs) << formatDiagnostics(diags);
+  // A derivative divides by du: the library function that does reads g_du, not the shader.
+  auto deriv = compileSource("surface deriv() { Ci = Du(s); }", "deriv.sl", co, diags);
+  ASSERT_TRUE(deriv) << formatDiagnostics(diags);
+  auto read = [&](const CompiledShader* surface, std::string* glsl) {
+    GroupDesc g;
+    g.surface = surface;
+    g.lights = {dist.get()};
+    Interner in;
+    GroupQueries q;
+    *glsl = linkGroup(g, std::ref(in), &q);
+    EXPECT_FALSE(glsl->empty());
+    return q.globalsRead;
+  };
+  std::string glsl;
+  EXPECT_EQ(read(plastic.get(), &glsl), 0u);
+  for (const char* row : {"TSL_ROW_DPDU", "TSL_ROW_DPDV", "TSL_ROW_U", "TSL_ROW_V", "TSL_ROW_DU",
+                          "TSL_ROW_DV", "TSL_ROW_S", "TSL_ROW_T"})
+    EXPECT_EQ(glsl.find(std::string("(") + row + ")"), std::string::npos) << row;
+  EXPECT_NE(glsl.find("tsl_rv(TSL_ROW_P)"), std::string::npos);
+  expectValidGroup([&] {
+    GroupDesc g;
+    g.surface = plastic.get();
+    return g;
+  }());
+  const uint32_t derivative = read(deriv.get(), &glsl);
+  EXPECT_EQ(derivative & (TSL_GLOBAL_S | TSL_GLOBAL_DU), uint32_t(TSL_GLOBAL_S | TSL_GLOBAL_DU));
+  EXPECT_EQ(derivative & TSL_GLOBAL_T, 0u);
+  EXPECT_EQ(read(uvs.get(), &glsl), uint32_t(TSL_GLOBAL_U | TSL_GLOBAL_T | TSL_GLOBAL_DPDU));
+  EXPECT_NE(glsl.find("g_t = tsl_rf(TSL_ROW_T);"), std::string::npos);
+  EXPECT_EQ(glsl.find("g_s = tsl_rf(TSL_ROW_S);"), std::string::npos);
+}
+
 TEST(StandardShaders, TsoRoundTrip) {
   auto spot = compileStandard("spotlight");
   ASSERT_TRUE(spot);

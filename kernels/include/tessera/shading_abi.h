@@ -54,9 +54,9 @@
  * What the generated kernel (compiler/link linkGroup) reads and writes, in detail:
  *   - Workgroup w shades grids[pc.firstGrid + w] (w < pc.numGrids); invocation k < nu*nv is
  *     point k; invocations k >= nu*nv compute on a copy of point nu*nv-1 and write nothing.
- *   - Reads rows P, NG, DPDU, DPDV, U, V, DU, DV, S, T, CS, OS, and N when
- *     TSL_GRID_HAS_N is set (else N = Ng); Cs and Os from params[grid.constants] instead where
- *     TSL_GRID_CS_CONSTANT / TSL_GRID_OS_CONSTANT is set. dPdtime is zero (no grid moves yet:
+ *   - Reads rows P, NG, CS, OS, N when TSL_GRID_HAS_N is set (else N = Ng), and of DPDU,
+ *     DPDV, U, V, DU, DV, S, T those its code uses (TSL_GLOBAL_*); Cs and Os from
+ *     params[grid.constants] instead where TSL_GRID_CS_CONSTANT / TSL_GRID_OS_CONSTANT is set. dPdtime is zero (no grid moves yet:
  *     motion blur renders at shutter open), so its row is not read. Ng as stored is
  *     dPdu x dPdv; the kernel negates it (and the N derived from it, and calculatenormal())
  *     when TSL_GRID_FLIP_NORMALS is set.
@@ -118,6 +118,20 @@
 #define TSL_ROW_OI 30u
 #define TSL_ROW_DPDTIME 33u
 #define TSL_ROW_BUILTIN_COUNT 36u
+
+/* The shading globals whose rows a dicer may leave unwritten: the frame's kernels load only
+ * those their code reads (GroupQueries::globalsRead), and the dicer writes the union of those
+ * (kernels/dice/common.glsl DICE_GLOBALS). P, Ng, Cs, Os and N are always read. No `u`
+ * suffixes: the dice kernel tests them in #if, where GLSL takes none. */
+#define TSL_GLOBAL_DPDU 1
+#define TSL_GLOBAL_DPDV 2
+#define TSL_GLOBAL_U 4
+#define TSL_GLOBAL_V 8
+#define TSL_GLOBAL_DU 16
+#define TSL_GLOBAL_DV 32
+#define TSL_GLOBAL_S 64
+#define TSL_GLOBAL_T 128
+#define TSL_GLOBALS_ALL 255
 
 /* TslGrid.flags */
 #define TSL_GRID_FLIP_NORMALS 1u /* Orientation opposite to the coordinate system's handedness */

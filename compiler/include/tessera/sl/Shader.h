@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "tessera/shading_abi.h"
+
 namespace tessera::sl {
 
 enum class ShaderKind { Surface, Displacement, Light, Volume, Imager };
@@ -240,6 +242,9 @@ struct GroupQueries {
   std::vector<HostQuery> queries;
   uint32_t blockWords = 0;  // size of the query block; 0: the group makes no host queries
   GroupUniforms uniforms;
+  // The optional shading globals (TSL_GLOBAL_* bits, shading_abi.h) the kernel reads from the
+  // point block: the dicer need not write the others' rows.
+  uint32_t globalsRead = TSL_GLOBALS_ALL;
 };
 
 // linkGroup / linkGroupSpirv that also return the group's host queries.
