@@ -44,8 +44,12 @@ uint hideHash(uint x) {
 // mixed with the seed: the raster and filter passes evaluate it for every stratum they test,
 // and a second round per pixel (a hash of the pixel, then one of it and s) cost the raster
 // a tenth of its time on lavapipe.
+uint hideSeedKey(uint seed) { return seed * 0x9E3779B1u + 0x632BE5ABu; }
+uint hidePixelKeyOfSeedKey(int px, int py, uint seedKey) {
+  return (uint(px) + (uint(py) << 16)) ^ seedKey;
+}
 uint hidePixelKey(int px, int py, uint seed) {
-  return (uint(px) + (uint(py) << 16)) ^ (seed * 0x9E3779B1u + 0x632BE5ABu);
+  return hidePixelKeyOfSeedKey(px, py, hideSeedKey(seed));
 }
 // Sample s = sy * xs + sx: the callers pass the stratum (sx, sy) so that no lane divides.
 // `precise` everywhere: every kernel (opaque raster, resolve, layered compositor, filter)

@@ -115,6 +115,14 @@ void main() {
     vec2 p00 = a00.xy, p10 = a10.xy, p01 = a01.xy, p11 = a11.xy;
     vec2 lo = min(min(p00, p10), min(p01, p11)), hi = max(max(p00, p10), max(p01, p11));
     bool jitter = pc.jitter != 0u;
+    // The push constants the loops use, read once: on lavapipe each read is a load that LLVM
+    // may not reuse across the loop's atomics (they might alias it), and its passes move no
+    // invariant out of a loop, so the seed's hash term was recomputed at every stratum
+    // (raster 174 -> 155 ms at 1080p).
+    const int rx0 = pc.rx0, ry0 = pc.ry0;
+    const uint rw = pc.rw, row0 = pc.row0;
+    const float nearClip = pc.nearClip, farClip = pc.farClip;
+    const uint seedKey = hideSeedKey(pc.seed);
 #if SMOOTH_RASTER
     uint own = m.constantShading ? 0u : HIDE_KEY_OWN_COLOUR;
     // Corner colours, for a smooth micropolygon's first hits (read once, not per sample).
@@ -125,8 +133,8 @@ void main() {
 #else
     const uint own = 0u;  // (the host picks this variant when no opaque grid is smooth)
 #endif
-    ivec2 gx = strataRange(lo.x, hi.x, pc.rx0, x0, x1, XS);
-    ivec2 gy = strataRange(lo.y, hi.y, pc.ry0, y0, y1, YS);
+    ivec2 gx = strataRange(lo.x, hi.x, rx0, x0, x1, XS);
+    ivec2 gy = strataRange(lo.y, hi.y, ry0, y0, y1, YS);
     // Row by row of strata, only the strata between the micropolygon's leftmost and
     // rightmost edge points within the row (its bound held three times as many strata as it
     // covers samples at 1080p: slivers along silhouettes, diagonal grids).
@@ -136,31 +144,32 @@ void main() {
     // place of the coordinates.
     float epsY = (max(abs(lo.y), abs(hi.y)) + 1.0) * 1.0e-6;
     for (int j = gy.x; j <= gy.y; ++j) {
-      float ya = float(pc.ry0) + float(j) / float(YS) - epsY;
-      float yb = float(pc.ry0) + float(j + 1) / float(YS) + epsY;
+      float ya = float(ry0) + float(j) / float(YS) - epsY;
+      float yb = float(ry0) + float(j + 1) / float(YS) + epsY;
       vec2 xr = vec2(3.0e38, -3.0e38);
       xr = slabExtent(xr, e0, ya, yb);
       xr = slabExtent(xr, e1, ya, yb);
       xr = slabExtent(xr, e2, ya, yb);
       xr = slabExtent(xr, e3, ya, yb);
       xr = slabExtent(xr, e4, ya, yb);
-      ivec2 rx = xr.x <= xr.y ? strataRange(xr.x, xr.y, pc.rx0, x0, x1, XS) : ivec2(0, -1);
+      ivec2 rx = xr.x <= xr.y ? strataRange(xr.x, xr.y, rx0, x0, x1, XS) : ivec2(0, -1);
       int i0 = max(rx.x, gx.x), i1 = min(rx.y, gx.y);
       uint y = uint(j) / YS, sy = uint(j) % YS;
-      int py = pc.ry0 + int(y);
+      int py = ry0 + int(y);
+      uint rowPixels = (y - row0) * rw;  // the band's pixels before row y
       for (int i = i0; i <= i1; ++i) {
         uint x = uint(i) / XS, sx = uint(i) % XS;
-        int px = pc.rx0 + int(x);
+        int px = rx0 + int(x);
         uint s = sy * XS + sx;
-        vec2 p = hideSamplePositionFromKey(px, py, hidePixelKey(px, py, pc.seed), s, sx, sy, XS,
-                                           YS, jitter);
+        vec2 p = hideSamplePositionFromKey(px, py, hidePixelKeyOfSeedKey(px, py, seedKey), s, sx,
+                                           sy, XS, YS, jitter);
         vec4 wts;
         uint triangle;
         if (!hideCoverTriangle(m, p, wts, triangle)) continue;
         float z = dot(wts, m.z);
-        if (!(z >= pc.nearClip && z <= pc.farClip)) continue;
+        if (!(z >= nearClip && z <= farClip)) continue;
         ++hits;
-        uint pixInBand = (y - pc.row0) * pc.rw + x;
+        uint pixInBand = rowPixels + x;
         uint64_t mine = (uint64_t(hideDepthKey(z)) << 32) | uint64_t(v00 << 1 | triangle | own);
 #if SMOOTH_RASTER
         uint64_t previous = atomicMin(keys[pixInBand * SPP + s], mine);
