@@ -56,10 +56,10 @@
  *     point k; invocations k >= nu*nv compute on a copy of point nu*nv-1 and write nothing.
  *   - Reads rows P, NG, CS, OS, N when TSL_GRID_HAS_N is set (else N = Ng), and of DPDU,
  *     DPDV, U, V, DU, DV, S, T those its code uses (TSL_GLOBAL_*); Cs and Os from
- *     params[grid.constants] instead where TSL_GRID_CS_CONSTANT / TSL_GRID_OS_CONSTANT is set. dPdtime is zero (no grid moves yet:
- *     motion blur renders at shutter open), so its row is not read. Ng as stored is
- *     dPdu x dPdv; the kernel negates it (and the N derived from it, and calculatenormal())
- *     when TSL_GRID_FLIP_NORMALS is set.
+ *     params[grid.constants] instead where TSL_GRID_CS_CONSTANT / TSL_GRID_OS_CONSTANT is set.
+ *     dPdtime is zero (no grid moves yet: motion blur renders at shutter open), so its row is
+ *     not read. Ng as stored is dPdu x dPdv; the kernel negates it (and the N derived from
+ *     it, and calculatenormal()) when TSL_GRID_FLIP_NORMALS is set.
  *     E = (0,0,0), I = P - E, Ci = Cs and Oi = Os on entry to the surface.
  *   - Order: displacement, surface (its illuminance loops, diffuse(), specular() ... call
  *     the grid's lights), atmosphere; a shader whose parameter-block offset is TSL_NONE is
