@@ -12,6 +12,7 @@
 
 #include "compiler/spirv/GlslToSpirv.h"
 #include "runtime/hider/Kernels.h"
+#include "runtime/util/Parallel.h"
 #include "tessera/shading_abi.h"
 
 namespace tessera::hider {
@@ -113,9 +114,6 @@ class HiderImpl final : public Hider {
                       {vk::BindingKind::Storage, vk::BindingKind::TexelR32f,
                        vk::BindingKind::Storage, vk::BindingKind::Storage, vk::BindingKind::Storage,
                        vk::BindingKind::Storage, vk::BindingKind::Storage});
-    setup_ = kernel(ctx_, "hide/setup.comp", "", 9, sizeof(SetupPush), poolKinds(9));
-    bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
-    bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
     const int spp = opt_.xsamples * opt_.ysamples;
     // The per-sample compositor is built when a frame has transparent candidates: its
     // pipeline is the costliest of the hider's (~50-100 ms on lavapipe) and opaque frames
@@ -142,14 +140,22 @@ class HiderImpl final : public Hider {
         "u\n#define BLOCK_X " + std::to_string(kFilterBlockX) + "u\n#define BLOCK_Y " +
         std::to_string(kFilterBlockY) + "u\n#define DEPTH " + (opt_.depth ? "1" : "0") +
         "\n#define QUANTIZE " + std::to_string(quantizeVariant()) + "\n";
-    // Built here: the variants of frames whose opaque micropolygons are all shaded "constant"
-    // (the RISpec default). The smooth raster, its contest passes and the other filters are
-    // built the first time a frame needs them.
-    rasterKernel(false);
-    filterKernel(kColourByName);
     maxBinding_ = ctx_.maxStorageBufferRange();
     maxSlots_ = uint32_t(std::min<size_t>(maxBinding_ / (kPoolVerts * kVertexBytes[0]),
                                           maxBinding_ / (kPoolVerts * 8)));
+    // resolve()'s kernels are built on other threads, each on its own, while the frame's
+    // batches are diced, shaded and projected: hide() needs only project.comp. (Built in a row
+    // here, the raster's and the filter's builds were the last 25-35 ms before the first batch,
+    // with one core idle.) The variants built are those of frames whose opaque micropolygons
+    // are all shaded "constant" (the RISpec default); the smooth raster, its contest passes and
+    // the other filters are built the first time a frame needs them.
+    resolveKernels_[0] = hostAsync([this] {
+      setup_ = kernel(ctx_, "hide/setup.comp", "", 9, sizeof(SetupPush), poolKinds(9));
+      bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
+      bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
+    });
+    resolveKernels_[1] = hostAsync([this] { rasterKernel(false); });
+    resolveKernels_[2] = hostAsync([this] { filterKernel(kColourByName); });
   }
 
   void expectGrids(uint64_t grids) override {
@@ -191,6 +197,8 @@ class HiderImpl final : public Hider {
   }
 
   Image resolve() override {
+    for (HostFuture<void>& f : resolveKernels_)
+      if (f.valid()) f.get();  // (rethrows a build's failure)
     Image image;
     image.width = cropX1_ - cropX0_;
     image.height = cropY1_ - cropY0_;
@@ -767,6 +775,8 @@ class HiderImpl final : public Hider {
   std::vector<vk::Buffer> retired_;
   uint32_t slots_ = 0, capacity_ = 0;
   HiderStats stats_;
+  // Last: destroyed first, so builds still running finish before the members they set go.
+  HostFuture<void> resolveKernels_[3];
 };
 
 }  // namespace

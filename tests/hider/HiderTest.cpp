@@ -96,6 +96,23 @@ TEST_F(GpuTest, HiderSingleQuadCoversItsPixels) {
     }
 }
 
+// resolve()'s kernels are built on other threads while batches are hidden: hiders destroyed
+// before their builds end (no frame, or a frame given up) wait for them, and one resolved
+// right after creation waits for them and renders.
+TEST_F(GpuTest, HiderKernelBuildsFinishBeforeTheHiderGoes) {
+  for (int i = 0; i < 3; ++i) {
+    HiderOptions o = baseOptions(16 + i, 16);  // (other options: other kernel variants)
+    o.filter = i == 1 ? "gaussian" : "box";
+    o.xwidth = o.ywidth = i == 1 ? 2 : 1;
+    std::unique_ptr<Hider> h = Hider::create(ctx(), o);
+  }
+  HiderOptions o = baseOptions(16, 16);
+  std::unique_ptr<Hider> h = Hider::create(ctx(), o);
+  Image im = h->resolve();
+  ASSERT_EQ(im.width, 16);
+  EXPECT_EQ(alphaSum(im), 0.0);
+}
+
 class DiscCoverage : public GpuTest, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(DiscCoverage, EqualsAnalyticArea) {
