@@ -87,28 +87,48 @@ Micropolygon hideLoadMicropolygon(uint v00) {
   return m;
 }
 
-// Coverage of sample p: the corner weights (v00, v10, v01, v11) of the covering triangle,
-// and which one it is (0: A, 1: B).
-bool hideCoverTriangle(Micropolygon m, vec2 p, out vec4 w, out uint triangle) {
-  // Both triangles are evaluated without branches and the covering one selected.
+// Coverage of sample p: each triangle's signed edge values (A: edges 0, 1 and the diagonal
+// reversed; B: the diagonal, 3 and 4), positive inside, and which triangles hold p. Both
+// triangles are evaluated without branches.
+struct Coverage {
+  float a0, a1, a2, b0, b1, b2;
+  bool inA, inB;
+};
+Coverage hideCoverage(Micropolygon m, vec2 p) {
+  Coverage c;
   float rDiag = hideEdgeRawAt(m.o2, m.d2, p);
-  float a0 = m.sA0 * hideEdgeRawAt(m.o0, m.d0, p), a1 = m.sA1 * hideEdgeRawAt(m.o1, m.d1, p);
-  float a2 = m.sA2 * rDiag;
-  bool inA = m.keepA && hideInside(a0, m.tieA0) && hideInside(a1, m.tieA1) &&
-             hideInside(a2, m.tieA2);
-  float b0 = m.sB0 * rDiag, b1 = m.sB1 * hideEdgeRawAt(m.o3, m.d3, p);
-  float b2 = m.sB2 * hideEdgeRawAt(m.o4, m.d4, p);
-  bool inB = m.keepB && hideInside(b0, m.tieB0) && hideInside(b1, m.tieB1) &&
-             hideInside(b2, m.tieB2);
-  w = inA ? vec4(a1, a2, 0.0, a0) * m.invA : inB ? vec4(b1, 0.0, b0, b2) * m.invB : vec4(0.0);
-  triangle = inA ? 0u : 1u;
-  return inA || inB;
-}
-bool hideCover(Micropolygon m, vec2 p, out vec4 w) {
-  uint triangle;
-  return hideCoverTriangle(m, p, w, triangle);
+  c.a0 = m.sA0 * hideEdgeRawAt(m.o0, m.d0, p);
+  c.a1 = m.sA1 * hideEdgeRawAt(m.o1, m.d1, p);
+  c.a2 = m.sA2 * rDiag;
+  c.inA = m.keepA && hideInside(c.a0, m.tieA0) && hideInside(c.a1, m.tieA1) &&
+          hideInside(c.a2, m.tieA2);
+  c.b0 = m.sB0 * rDiag;
+  c.b1 = m.sB1 * hideEdgeRawAt(m.o3, m.d3, p);
+  c.b2 = m.sB2 * hideEdgeRawAt(m.o4, m.d4, p);
+  c.inB = m.keepB && hideInside(c.b0, m.tieB0) && hideInside(c.b1, m.tieB1) &&
+          hideInside(c.b2, m.tieB2);
+  return c;
 }
 
+// The corner weights (v00, v10, v01, v11) at the sample of coverage c (zero where neither
+// triangle holds it).
+vec4 hideCoverageWeights(Micropolygon m, Coverage c) {
+  return c.inA   ? vec4(c.a1, c.a2, 0.0, c.a0) * m.invA
+         : c.inB ? vec4(c.b1, 0.0, c.b0, c.b2) * m.invB
+                 : vec4(0.0);
+}
+// Camera depth at the sample of coverage c, interpolated over the covering triangle: the
+// corners' depths scaled once per micropolygon by the triangles' weight factors
+// (hideDepthFactors), then three products a sample (the weights' four and a dot product's
+// four took the opaque raster 5% longer). Every kernel computes depth this way, so the
+// opaque raster and the layered compositor agree bit for bit.
+void hideDepthFactors(Micropolygon m, out vec4 zA, out vec4 zB) {
+  zA = m.z * m.invA;
+  zB = m.z * m.invB;
+}
+float hideCoverageDepth(Coverage c, vec4 zA, vec4 zB) {
+  return c.inA ? c.a1 * zA.x + c.a2 * zA.y + c.a0 * zA.w : c.b1 * zB.x + c.b0 * zB.z + c.b2 * zB.w;
+}
 // Ci of the micropolygon with corner v00 (grid width nu) at corner weights w (v00, v10, v01,
 // v11); project.comp's mpColour is this at the constant weights 1/4.
 vec3 hideCornerColour(uint v00, uint nu, vec4 w) {

@@ -3,7 +3,8 @@
 // pooled grid, invocation k = the micropolygon whose corner is vertex k, as setup.comp). It
 // walks the rows of strata of its pixel rectangle that lie in the band, in each only the
 // strata between its edges (slabExtent), tests each with the same inside test, shared-edge
-// rule and depth interpolation as the layered compositor (micropolygon.glsl), and keeps the
+// rule and depth interpolation as the layered compositor (micropolygon.glsl: hideCoverage,
+// hideCoverageDepth), and keeps the
 // nearest hit per sample with a 64-bit atomicMin of (depth key << 32 | micropolygon name << 1
 // | triangle) (common.glsl).
 // The first micropolygon to hit a sample (atomicMin returned "empty") writes its colour
@@ -123,6 +124,8 @@ void main() {
     const uint rw = pc.rw, row0 = pc.row0;
     const float nearClip = pc.nearClip, farClip = pc.farClip;
     const uint seedKey = hideSeedKey(pc.seed);
+    vec4 zA, zB;
+    hideDepthFactors(m, zA, zB);
 #if SMOOTH_RASTER
     uint own = m.constantShading ? 0u : HIDE_KEY_OWN_COLOUR;
     // Corner colours, for a smooth micropolygon's first hits (read once, not per sample).
@@ -163,10 +166,10 @@ void main() {
         uint s = sy * XS + sx;
         vec2 p = hideSamplePositionFromKey(px, py, hidePixelKeyOfSeedKey(px, py, seedKey), s, sx,
                                            sy, XS, YS, jitter);
-        vec4 wts;
-        uint triangle;
-        if (!hideCoverTriangle(m, p, wts, triangle)) continue;
-        float z = dot(wts, m.z);
+        Coverage c = hideCoverage(m, p);
+        if (!(c.inA || c.inB)) continue;
+        uint triangle = c.inA ? 0u : 1u;
+        float z = hideCoverageDepth(c, zA, zB);
         if (!(z >= nearClip && z <= farClip)) continue;
         ++hits;
         uint pixInBand = rowPixels + x;
@@ -174,9 +177,11 @@ void main() {
 #if SMOOTH_RASTER
         uint64_t previous = atomicMin(keys[pixInBand * SPP + s], mine);
         if (previous == ~uint64_t(0)) {
-          if (own != 0u)
+          if (own != 0u) {
+            vec4 wts = hideCoverageWeights(m, c);
             sampleColor[pixInBand * SPP + s] =
                 vec4(wts.x * c00 + wts.y * c10 + wts.z * c01 + wts.w * c11, 1.0);
+          }
         } else if (mine < previous) {
           atomicOr(contested[pixInBand * MASK_WORDS + s / 32u], 1u << (s % 32u));
         }

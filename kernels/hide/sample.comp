@@ -53,8 +53,12 @@ bool inFront(float za, uint ida, float zb, uint idb) { return za < zb || (za == 
 bool hitTest(uint id, vec2 p, out float z, out vec4 w, out Micropolygon m) {
   m = hideLoadMicropolygon(id);
   z = INF;
-  if (!hideCover(m, p, w)) return false;
-  z = dot(w, m.z);
+  Coverage c = hideCoverage(m, p);
+  w = hideCoverageWeights(m, c);
+  if (!(c.inA || c.inB)) return false;
+  vec4 zA, zB;
+  hideDepthFactors(m, zA, zB);
+  z = hideCoverageDepth(c, zA, zB);
   return z >= pc.nearClip && z <= pc.farClip;
 }
 
