@@ -13,6 +13,12 @@ layout(local_size_x = 256) in;
 layout(set = 0, binding = 0) uniform usamplerBuffer diceGrids;
 layout(std430, set = 0, binding = 1) buffer Points { float points[]; };
 layout(set = 0, binding = 2) uniform usamplerBuffer prims;
+// The same two buffers as RGBA32UI texels, for the fixed records (grid records, 16 words, and
+// the head of a primitive record, which Dicer.cpp starts on a 4-word boundary, with a
+// quadric's parameters after it): a texel fetch costs lavapipe about the same for four words
+// as for one (the 37 record words a quadric's grid read one by one were 8% of its dicing).
+layout(set = 0, binding = 3) uniform usamplerBuffer diceGrids4;
+layout(set = 0, binding = 4) uniform usamplerBuffer prims4;
 layout(push_constant) uniform DicePush { uint firstGrid, numGrids; } pc;
 
 uint dgw(uint i) { return texelFetch(diceGrids, int(i)).x; }
@@ -27,27 +33,28 @@ struct Grid {
 };
 
 Grid loadGrid() {
-  uint g = (pc.firstGrid + gl_WorkGroupID.x) * 16u;
+  int g = int(pc.firstGrid + gl_WorkGroupID.x) * 4;
+  uvec4 w0 = texelFetch(diceGrids4, g), w1 = texelFetch(diceGrids4, g + 1),
+        w2 = texelFetch(diceGrids4, g + 2);
   Grid r;
-  r.nu = dgw(g);
-  r.nv = dgw(g + 1u);
-  r.base = dgw(g + 2u);
-  r.prim = dgw(g + 3u);
-  r.face = dgw(g + 4u);
-  r.flags = dgw(g + 5u);
-  r.u0 = uintBitsToFloat(dgw(g + 6u));
-  r.u1 = uintBitsToFloat(dgw(g + 7u));
-  r.v0 = uintBitsToFloat(dgw(g + 8u));
-  r.v1 = uintBitsToFloat(dgw(g + 9u));
-  r.faceBase = prw(r.prim + 20u) + r.face * prw(r.prim + 21u);
+  r.nu = w0.x;
+  r.nv = w0.y;
+  r.base = w0.z;
+  r.prim = w0.w;
+  r.face = w1.x;
+  r.flags = w1.y;
+  r.u0 = uintBitsToFloat(w1.z);
+  r.u1 = uintBitsToFloat(w1.w);
+  r.v0 = uintBitsToFloat(w2.x);
+  r.v1 = uintBitsToFloat(w2.y);
+  uvec4 h5 = texelFetch(prims4, int(r.prim / 4u) + 5);  // record words 20-23
+  r.faceBase = h5.x + r.face * h5.y;
   return r;
 }
 
 mat4 objectToCamera(uint prim) {
   mat4 m;
-  for (uint c = 0u; c < 4u; ++c)
-    m[c] = vec4(prf(prim + c * 4u), prf(prim + c * 4u + 1u), prf(prim + c * 4u + 2u),
-                prf(prim + c * 4u + 3u));
+  for (uint c = 0u; c < 4u; ++c) m[c] = uintBitsToFloat(texelFetch(prims4, int(prim / 4u + c)));
   return m;
 }
 

@@ -4,8 +4,10 @@
 const float kDegToRad = 0.017453292519943295;
 
 void quadric(uint type, uint q, float u, float v, out vec3 P, out vec3 dPdu, out vec3 dPdv) {
-  float p0 = prf(q), p1 = prf(q + 1u), p2 = prf(q + 2u), p3 = prf(q + 3u);
-  float p4 = prf(q + 4u), p5 = prf(q + 5u), p6 = prf(q + 6u);
+  // The parameters follow the 24-word record head: on a 4-word boundary (Dicer.cpp).
+  vec4 qa = uintBitsToFloat(texelFetch(prims4, int(q / 4u))),
+       qb = uintBitsToFloat(texelFetch(prims4, int(q / 4u) + 1));
+  float p0 = qa.x, p1 = qa.y, p2 = qa.z, p3 = qa.w, p4 = qb.x, p5 = qb.y, p6 = qb.z;
   float tmax = (type == 2u || type == 3u) ? p2 : (type == 5u ? p6 : (type == 6u ? p4 : p3));
   tmax *= kDegToRad;
   float th = u * tmax, c = cos(th), s = sin(th);
@@ -60,7 +62,8 @@ void main() {
   uint i = k % g.nu, j = k / g.nu;
   float u = mix(g.u0, g.u1, float(i) / float(g.nu - 1u));
   float v = mix(g.v0, g.v1, float(j) / float(g.nv - 1u));
-  uint type = prw(g.prim + 16u), q = prw(g.prim + 19u);
+  uvec4 h4 = texelFetch(prims4, int(g.prim / 4u) + 4);  // record words 16-19
+  uint type = h4.x, q = h4.w;
   vec3 P, du, dv;
   quadric(type, q, u, v, P, du, dv);
   mat4 m = objectToCamera(g.prim);

@@ -63,6 +63,9 @@ std::vector<RowBinding> builtinRows(const Primitive& prim, bool attributeRows) {
 
 uint32_t packPrimitive(const Primitive& prim, const std::vector<RowBinding>& rows,
                        std::vector<uint32_t>* w) {
+  // On a 4-word boundary: the dice kernels fetch the record's head (and a quadric's parameters,
+  // 24 words on) four words at a time.
+  w->resize((w->size() + 3) / 4 * 4, 0);
   uint32_t base = uint32_t(w->size());
   w->resize(base + 24, 0);
   std::array<float, 16> m = prim.objectToCamera.toFloats();
@@ -154,10 +157,11 @@ const vk::Pipeline& DiceKernels::pipeline(Family f) {
     vk::PipelineDesc d;
     d.name = familyKernel(f);
     d.spirv = std::move(r.spirv);
-    d.numBuffers = 3;
+    d.numBuffers = 5;
     d.pushConstantBytes = 8;
     d.bindingKinds = {vk::BindingKind::TexelR32ui, vk::BindingKind::Storage,
-                      vk::BindingKind::TexelR32ui};
+                      vk::BindingKind::TexelR32ui, vk::BindingKind::TexelRgba32ui,
+                      vk::BindingKind::TexelRgba32ui};
     p = ctx_.pipeline(d);
   }
   return *p;
@@ -167,7 +171,7 @@ void DiceKernels::record(vk::CommandList& cl, Family f, const vk::Buffer& grids,
                          uint32_t count, const vk::Buffer& points, const vk::Buffer& prims) {
   if (!count) return;
   uint32_t push[2] = {first, count};
-  vk::BufferRange bufs[3] = {grids, points, prims};
+  vk::BufferRange bufs[5] = {grids, points, prims, grids, prims};
   cl.dispatch(pipeline(f), bufs, push, sizeof(push), count);
 }
 
