@@ -105,17 +105,6 @@ std::string optionalGlobalLoads() {
   for (const OptionalGlobal& g : kOptionalGlobals) s += optionalGlobalLoad(g);
   return s;
 }
-// Occurrences of the identifier `id` in `code` (not as part of a longer identifier).
-size_t identifierCount(const std::string& code, const std::string& id) {
-  auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
-  size_t n = 0;
-  for (size_t at = code.find(id); at != std::string::npos; at = code.find(id, at + id.size()))
-    if ((at == 0 || !word(code[at - 1])) &&
-        (at + id.size() == code.size() || !word(code[at + id.size()])))
-      ++n;
-  return n;
-}
-
 bool lightGlobal(const std::string& n) {
   return n == "P" || n == "Ps" || n == "L" || n == "Cl" || n == "Ol";
 }
@@ -195,14 +184,19 @@ class Gen {
     std::string body = prelude + helpers + all;
     // An optional global that nothing but its load in main() mentions is not loaded (text, as
     // generated: a mention that only writes it counts as a read, which is safe).
+    std::string others = body;
+    for (const OptionalGlobal& g : kOptionalGlobals)
+      if (size_t at = others.find(optionalGlobalLoad(g)); at != std::string::npos)
+        others.erase(at, optionalGlobalLoad(g).size());
+    const std::vector<std::string> ids = identifiers(others);
+    const std::set<std::string> mentioned(ids.begin(), ids.end());
     uint32_t globalsRead = 0;
     for (const OptionalGlobal& g : kOptionalGlobals) {
-      const std::string load = optionalGlobalLoad(g);
-      const size_t at = body.find(load);
-      if (at == std::string::npos || identifierCount(body, g.var) > 1)
+      if (mentioned.count(g.var)) {
         globalsRead |= g.bit;
-      else
-        body.erase(at, load.size());
+      } else if (size_t at = body.find(optionalGlobalLoad(g)); at != std::string::npos) {
+        body.erase(at, optionalGlobalLoad(g).size());
+      }
     }
     if (g_.queries) {
       *g_.queries = queries_.queries();

@@ -135,21 +135,6 @@ bool identChar(char c) {
   return std::isalnum((unsigned char)c) || c == '_';
 }
 
-std::vector<std::string> identifiers(const std::string& s) {
-  std::vector<std::string> r;
-  for (size_t i = 0; i < s.size();) {
-    if (identStart(s[i]) && (i == 0 || !identChar(s[i - 1]))) {
-      size_t j = i;
-      while (j < s.size() && identChar(s[j])) ++j;
-      r.push_back(s.substr(i, j - i));
-      i = j;
-    } else {
-      ++i;
-    }
-  }
-  return r;
-}
-
 // Splits GLSL text into top-level definitions: functions (name before '('), and global
 // declarations ending with ';' (name before '=' / '[' / ';'). Preprocessor lines stay with the
 // definition that follows them.
@@ -290,6 +275,21 @@ const Library& library() {
 }
 
 }  // namespace
+
+std::vector<std::string> identifiers(const std::string& s) {
+  std::vector<std::string> r;
+  for (size_t i = 0; i < s.size();) {
+    if (identStart(s[i]) && (i == 0 || !identChar(s[i - 1]))) {
+      size_t j = i;
+      while (j < s.size() && identChar(s[j])) ++j;
+      r.push_back(s.substr(i, j - i));
+      i = j;
+    } else {
+      ++i;
+    }
+  }
+  return r;
+}
 
 std::string preludeFor(const std::string& code) {
   const Library& lib = library();

@@ -4,11 +4,15 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace tessera::sl {
 
 // Appends to `out` every definition (compiler prelude or run-time library) that `code`
 // reaches, transitively, in dependency order. Names already in `have` are skipped.
 std::string preludeFor(const std::string& code);
+
+// The identifiers of GLSL text, in order, with repeats (words starting with a letter or '_').
+std::vector<std::string> identifiers(const std::string& code);
 
 }  // namespace tessera::sl

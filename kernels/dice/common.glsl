@@ -1,27 +1,25 @@
 // Shared part of the dice kernels (one per primitive family): buffers, grid descriptors and
 // the writing of the shading globals and primitive variables into a grid's point block
 // (layout of kernels/include/tessera/shading_abi.h). One 256-wide workgroup dices one grid;
-// invocation k is grid vertex k = j * nu + i. Layout of the buffers: runtime/geom/DiceAbi.h.
+// invocation k is grid vertex k = j * nu + i. Layout of the buffers: runtime/geom/Dicer.h.
 layout(local_size_x = 256) in;
 #ifndef DICE_GLOBALS
 #define DICE_GLOBALS TSL_GLOBALS_ALL
 #endif
 
-// The grid descriptors and primitive records are read as texel buffers (R32UI): lavapipe
-// gathers a texel fetch for all lanes at once but loads storage buffers lane by lane, and
-// every load after the kernel's first branch is such a load, taken or not.
-layout(set = 0, binding = 0) uniform usamplerBuffer diceGrids;
+// The grid descriptors and primitive records are read as texel buffers: lavapipe gathers a
+// texel fetch for all lanes at once but loads storage buffers lane by lane, and every load
+// after the kernel's first branch is such a load, taken or not. A texel fetch costs it about
+// the same for four words as for one, so the fixed records are read as RGBA32UI texels: grid
+// records (16 words) and the head of a primitive record, which Dicer.cpp starts on a 4-word
+// boundary, with a quadric's parameters after it (the 37 record words a quadric's grid read
+// one by one were 8% of its dicing); the rest of a primitive's data word by word (R32UI).
+layout(set = 0, binding = 0) uniform usamplerBuffer diceGrids;  // RGBA32UI
 layout(std430, set = 0, binding = 1) buffer Points { float points[]; };
-layout(set = 0, binding = 2) uniform usamplerBuffer prims;
-// The same two buffers as RGBA32UI texels, for the fixed records (grid records, 16 words, and
-// the head of a primitive record, which Dicer.cpp starts on a 4-word boundary, with a
-// quadric's parameters after it): a texel fetch costs lavapipe about the same for four words
-// as for one (the 37 record words a quadric's grid read one by one were 8% of its dicing).
-layout(set = 0, binding = 3) uniform usamplerBuffer diceGrids4;
-layout(set = 0, binding = 4) uniform usamplerBuffer prims4;
+layout(set = 0, binding = 2) uniform usamplerBuffer prims;   // R32UI
+layout(set = 0, binding = 3) uniform usamplerBuffer prims4;  // RGBA32UI, the same buffer
 layout(push_constant) uniform DicePush { uint firstGrid, numGrids; } pc;
 
-uint dgw(uint i) { return texelFetch(diceGrids, int(i)).x; }
 uint prw(uint i) { return texelFetch(prims, int(i)).x; }
 float prf(uint i) { return uintBitsToFloat(prw(i)); }
 vec3 prv3(uint i) { return vec3(prf(i), prf(i + 1u), prf(i + 2u)); }
@@ -34,8 +32,8 @@ struct Grid {
 
 Grid loadGrid() {
   int g = int(pc.firstGrid + gl_WorkGroupID.x) * 4;
-  uvec4 w0 = texelFetch(diceGrids4, g), w1 = texelFetch(diceGrids4, g + 1),
-        w2 = texelFetch(diceGrids4, g + 2);
+  uvec4 w0 = texelFetch(diceGrids, g), w1 = texelFetch(diceGrids, g + 1),
+        w2 = texelFetch(diceGrids, g + 2);
   Grid r;
   r.nu = w0.x;
   r.nv = w0.y;

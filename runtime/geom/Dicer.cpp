@@ -157,11 +157,10 @@ const vk::Pipeline& DiceKernels::pipeline(Family f) {
     vk::PipelineDesc d;
     d.name = familyKernel(f);
     d.spirv = std::move(r.spirv);
-    d.numBuffers = 5;
+    d.numBuffers = 4;
     d.pushConstantBytes = 8;
-    d.bindingKinds = {vk::BindingKind::TexelR32ui, vk::BindingKind::Storage,
-                      vk::BindingKind::TexelR32ui, vk::BindingKind::TexelRgba32ui,
-                      vk::BindingKind::TexelRgba32ui};
+    d.bindingKinds = {vk::BindingKind::TexelRgba32ui, vk::BindingKind::Storage,
+                      vk::BindingKind::TexelR32ui, vk::BindingKind::TexelRgba32ui};
     p = ctx_.pipeline(d);
   }
   return *p;
@@ -171,7 +170,7 @@ void DiceKernels::record(vk::CommandList& cl, Family f, const vk::Buffer& grids,
                          uint32_t count, const vk::Buffer& points, const vk::Buffer& prims) {
   if (!count) return;
   uint32_t push[2] = {first, count};
-  vk::BufferRange bufs[5] = {grids, points, prims, grids, prims};
+  vk::BufferRange bufs[4] = {grids, points, prims, prims};
   cl.dispatch(pipeline(f), bufs, push, sizeof(push), count);
 }
 

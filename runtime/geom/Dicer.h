@@ -1,11 +1,11 @@
 // The GPU dicer: packs primitive records and grid descriptors in the layout the dice kernels
 // (kernels/dice/*.comp) read, and records their dispatches.
 //
-// Buffers of a dice dispatch (set 0): binding 0 uint diceGrids[] (16 words per grid),
-// binding 1 float points[] (the shading batch's point blocks), binding 2 uint prims[]
-// (primitive records, each on a 4-word boundary), bindings 3 and 4 the grids and the
-// primitive records again as RGBA32UI texels. Push constants: {firstGrid, numGrids}; one
-// workgroup per grid.
+// Buffers of a dice dispatch (set 0): binding 0 the grids (16 words each, as RGBA32UI
+// texels), binding 1 float points[] (the shading batch's point blocks), binding 2 uint prims[]
+// (primitive records, each on a 4-word boundary, as R32UI texels), binding 3 the primitive
+// records again as RGBA32UI texels. Push constants: {firstGrid, numGrids}; one workgroup per
+// grid.
 //
 // Dice grid (16 words): nu, nv, dataBase (float offset of the point block), prim (word offset
 // of the primitive record), face, flags (bit 0: flip Ng), u0, u1, v0, v1 (float bits), pad.

@@ -387,10 +387,10 @@ void Renderer::renderWorld(const state::World& world) {
         ho.quantizeBytes = hider::HiderOptions::ByteQuantize{q->one, q->min, q->max, q->dither,
                                                              specs[0].ditherSeed};
   }
-  // The hider's kernels (and below, the dice kernels) are built on other threads, as soon as
-  // the context exists, while this one prepares, splits and links the shading groups:
-  // pipeline creation is most of a small frame's time on lavapipe (spirv -> NIR -> LLVM), and
-  // the driver builds in parallel. Nothing before the link needs the context.
+  // The hider's kernels are built on other threads as soon as the context exists, while this
+  // one prepares, splits and links the shading groups (and the dice kernels, which depend on
+  // the groups' globals, once they are linked): pipeline creation is most of a small frame's
+  // time on lavapipe (spirv -> NIR -> LLVM). Nothing before the link needs the context.
   // (Host threads: see runtime/util/Parallel.h for why not std::async.)
   HostFuture<std::unique_ptr<hider::Hider>> hiderReady =
       hostAsync([context = context_, ho] { return hider::Hider::create(*context.get(), ho); });
