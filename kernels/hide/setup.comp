@@ -73,10 +73,18 @@ void main() {
     vec2 rhi = min(floor(hi) - vec2(pc.rx0, pc.ry0), vec2(pc.rw - 1, pc.rh - 1));
     keep = keep && all(lessThanEqual(rlo, rhi));
     if (keep) {
+      // Opacities matter only in a grid with a transparent vertex; elsewhere the corners are
+      // read at vertex 0. lavapipe performs the reads whatever the condition (NIR flattens it,
+      // gallivm runs masked-off code), and they would touch the verts1/verts2 rows that
+      // project.comp leaves unwritten (19 MB of the 1080p frame's memory). The index is masked
+      // with the flag (the sign bit): a select on the condition itself is folded away where
+      // the condition holds.
+      const uint mask = uint(int(info.z) >> 31);
+      const uint c00 = v00 & mask, cnu = nu & mask;
       bool transparent = pc.allLayered != 0u ||
-                         ((info.z & HIDE_GRID_TRANSPARENT) != 0u &&
-                          !(opaque(v00) && opaque(v00 + 1u) && opaque(v00 + nu) &&
-                            opaque(v00 + nu + 1u)));
+                         (mask != 0u &&
+                          !(opaque(c00) && opaque(c00 + 1u) && opaque(c00 + cnu) &&
+                            opaque(c00 + cnu + 1u)));
       uvec2 l = uvec2(rlo), h = uvec2(rhi);
       rect = uvec2(l.x | (l.y << 16), h.x | (h.y << 16) | (transparent ? HIDE_RECT_TRANSPARENT : 0u));
       if (transparent)

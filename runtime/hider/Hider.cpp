@@ -560,6 +560,7 @@ class HiderImpl final : public Hider {
   }
 
   HiderStats stats() const override { return stats_; }
+  const vk::Buffer& poolBuffer(int i) const override { return verts_[size_t(i)]; }
 
  private:
   // A device buffer for `n` elements of output that `host` (resized to n here) receives: `host`

@@ -168,6 +168,9 @@ class Hider {
   // Called after the frame's last batch was submitted: samples, filters, reads pixels back.
   virtual Image resolve() = 0;
   virtual HiderStats stats() const = 0;
+  // The micropolygon pool's buffers (0: verts0, 1: verts1, 2: verts2, 3: mpColour; see
+  // kernels/hide/common.glsl), for tests of the memory a frame touches.
+  virtual const vk::Buffer& poolBuffer(int i) const = 0;
 };
 
 }  // namespace tessera::hider

@@ -7,6 +7,8 @@
 #include <limits>
 #include <numeric>
 
+#include <sys/mman.h>
+
 #include "SyntheticGrids.h"
 #include "runtime/vk/testing/GpuTest.h"
 #include "tessera/shading_abi.h"
@@ -554,6 +556,84 @@ INSTANTIATE_TEST_SUITE_P(Filters, FilterProfile,
                          });
 
 // ---- depth ----
+
+// Grids shaded "constant" and opaque before shading (TSL_GRID_OPAQUE) are hidden from their
+// positions and their micropolygons' constant colours alone: the pool rows of their vertices'
+// Ci.gb and Oi (verts1, verts2) are neither written nor read, so on lavapipe, where device
+// memory is process memory, those pages stay non-resident (19 MB of a 1080p frame's). The
+// set-up pass used to read them.
+TEST_F(GpuTest, HiderLeavesThePerVertexShadingRowsOfConstantOpaqueGridsUntouched) {
+  if (!ctx().isSoftware()) GTEST_SKIP() << "residency of device memory: lavapipe only";
+  HiderOptions o = baseOptions(64, 64);
+  // 2048 grids, all the same 16 x 16 vertices over [8, 56) x [8, 56): verts1 is 8 MiB, whole
+  // huge pages of it shared with no other buffer.
+  const uint32_t n = 2048, side = 16;
+  SyntheticGrid g = makeGrid(
+      side, side,
+      [](float u, float v) {
+        return Vec3{8 + 48 * u, -(8 + 48 * v), 2};
+      },
+      {0.5f, 0.25f, 0.125f}, {1, 1, 1}, TSL_GRID_CONSTANT_SHADING | TSL_GRID_OPAQUE);
+  const uint32_t rows = TSL_ROW_BUILTIN_COUNT;
+  std::vector<float> points(size_t(rows) * TSL_MAX_GRID_POINTS, 0.0f);
+  for (size_t k = 0; k < g.P.size(); ++k)
+    for (uint32_t c = 0; c < 3; ++c) {
+      points[(TSL_ROW_P + c) * TSL_MAX_GRID_POINTS + k] = g.P[k][c];
+      points[(TSL_ROW_CI + c) * TSL_MAX_GRID_POINTS + k] = g.Ci[k][c];
+      points[(TSL_ROW_OI + c) * TSL_MAX_GRID_POINTS + k] = g.Oi[k][c];
+    }
+  abi::TslGrid d{};
+  d.nu = d.nv = side;
+  d.numRows = rows;
+  d.surfaceParams = d.displacementParams = d.atmosphereParams = TSL_NONE;
+  d.flags = g.flags;
+  std::vector<abi::TslGrid> descs(n, d);  // every record points at the same point block
+  vk::Buffer gridBuf = ctx().createBuffer(descs.size() * sizeof(abi::TslGrid), "test.grids");
+  vk::Buffer pointBuf = ctx().createBuffer(points.size() * 4, "test.points");
+  ctx().upload(gridBuf, descs.data(), descs.size() * sizeof(abi::TslGrid));
+  ctx().upload(pointBuf, points.data(), points.size() * 4);
+  auto hider = Hider::create(ctx(), o);
+  hider->expectGrids(n);
+  {
+    auto cmd = ctx().begin();
+    ShadedBatch batch;
+    batch.grids = &gridBuf;
+    batch.points = &pointBuf;
+    batch.firstGrid = 0;
+    batch.numGrids = n;
+    hider->hide(*cmd, batch);
+    ctx().submit(*cmd);
+  }
+  Image im = hider->resolve();
+  EXPECT_NEAR(alphaSum(im), 48.0 * 48.0, 1e-3);
+  auto c = rgbaAt(im, 30, 30);
+  EXPECT_NEAR(c[0], 0.5f, 1e-6);
+  EXPECT_NEAR(c[2], 0.125f, 1e-6);
+  // Resident 4 KiB pages of a buffer's interior (its first and last 2 MiB left out: they may
+  // share a huge page with a neighbour).
+  auto resident = [&](const vk::Buffer& b, size_t* pages) {
+    const uintptr_t huge = uintptr_t(2) << 20;
+    auto* base = static_cast<char*>(ctx().map(b));
+    EXPECT_NE(base, nullptr);
+    uintptr_t lo = (reinterpret_cast<uintptr_t>(base) + 2 * huge - 1) & ~(huge - 1);
+    uintptr_t hi = (reinterpret_cast<uintptr_t>(base) + b.size() - huge) & ~(huge - 1);
+    *pages = hi > lo ? (hi - lo) / 4096 : 0;
+    std::vector<unsigned char> r(*pages + 1);
+    if (*pages == 0 || mincore(reinterpret_cast<void*>(lo), hi - lo, r.data()) != 0)
+      return size_t(0);
+    size_t n = 0;
+    for (size_t i = 0; i < *pages; ++i) n += r[i] & 1u;
+    return n;
+  };
+  // (verts2, a quarter of verts1's size, has no whole huge page of its own here.)
+  size_t pages0 = 0, pages1 = 0;
+  const size_t r0 = resident(hider->poolBuffer(0), &pages0);
+  const size_t r1 = resident(hider->poolBuffer(1), &pages1);
+  ASSERT_GT(pages0, 0u);
+  ASSERT_GT(pages1, 0u);
+  EXPECT_EQ(r0, pages0) << "verts0 (positions) is written for every grid";
+  EXPECT_EQ(r1, 0u) << "verts1 (Ci.gb, Oi.rg) of " << pages1 << " pages";
+}
 
 TEST_F(GpuTest, HiderInterpenetratingGridsZTest) {
   HiderOptions o = baseOptions(64, 32);
