@@ -351,7 +351,9 @@ class HiderImpl final : public Hider {
     // micropolygons (106 ms of 1080p's hiding with 11 bands; 537 ms with 8 MiB bands).
     const bool scatterOnce =
         opt_.scatterOnce && allEntries <= maxEntries && allEntries * 4 <= sampleBudget;
-    vk::Buffer fillBuf = ctx_.createBuffer(regionPixels * 4, "hider.fill");
+    // (Only the lists' scatter uses the fill counts: a placeholder otherwise, so the sample
+    // buffers have the space in memory touched before.)
+    vk::Buffer fillBuf = ctx_.createBuffer(lists ? regionPixels * 4 : 16, "hider.fill");
     vk::Buffer entries = ctx_.createBuffer(
         std::max<uint64_t>(1, scatterOnce ? allEntries : maxBandEntries) * 4, "hider.entries");
     vk::Buffer sampleColor = ctx_.createBuffer(std::max<uint64_t>(maxBandSamples * colourBytes, 16),

@@ -947,21 +947,24 @@ Allocation ContextImpl::allocate(const VkMemoryRequirements& req, uint32_t memor
   // First fit in any block of the type, large requests included: a block that held the
   // frame's point batches is then reused by the hider's sample buffers. Memory the process has
   // touched before is much cheaper than fresh memory (the kernel zeroes each new page: about 1
-  // ms per MiB on the CI machines, without huge pages several).
-  for (auto& block : blocks_) {
-    if (block->memoryType != memoryType) continue;
-    for (auto it = block->freeRanges.begin(); it != block->freeRanges.end(); ++it) {
-      const VkDeviceSize start = it->first, end = it->first + it->second;
-      const VkDeviceSize aligned = alignUp(start, align);
-      if (aligned + size > end) continue;
-      block->freeRanges.erase(it);
-      if (aligned > start) block->freeRanges[start] = aligned - start;
-      if (aligned + size < end) block->freeRanges[aligned + size] = end - (aligned + size);
-      block->used += size;
-      block->everUsedEnd = std::max(block->everUsedEnd, aligned + size);
-      return {block.get(), aligned, size};
+  // ms per MiB on the CI machines, without huge pages several), so a range wholly below a
+  // block's high-water mark is taken first, before a block's never-used tail (the 1080p
+  // frame's micropolygon rectangles landed in a fresh tail beside the freed point batches).
+  for (bool reusedOnly : {true, false})
+    for (auto& block : blocks_) {
+      if (block->memoryType != memoryType) continue;
+      for (auto it = block->freeRanges.begin(); it != block->freeRanges.end(); ++it) {
+        const VkDeviceSize start = it->first, end = it->first + it->second;
+        const VkDeviceSize aligned = alignUp(start, align);
+        if (aligned + size > end || (reusedOnly && aligned + size > block->everUsedEnd)) continue;
+        block->freeRanges.erase(it);
+        if (aligned > start) block->freeRanges[start] = aligned - start;
+        if (aligned + size < end) block->freeRanges[aligned + size] = end - (aligned + size);
+        block->used += size;
+        block->everUsedEnd = std::max(block->everUsedEnd, aligned + size);
+        return {block.get(), aligned, size};
+      }
     }
-  }
   // Nothing fits: the empty blocks of the type are smaller than the request (an empty block at
   // least as large would have held it), so they go before a new one is allocated and memory
   // stays bounded by the live buffers plus the blocks kept for reuse.

@@ -441,6 +441,33 @@ TEST(ContextCreate, SelectByIndexAndName) {
   EXPECT_EQ(byName->validationMessages(), 0u);
 }
 
+// A request that fits memory an earlier buffer occupied goes there before a block's never-used
+// tail: fresh memory is pages the process touches for the first time, and the hider's
+// buffers at resolve() otherwise landed beside the frame's freed point batches. (Own context:
+// the shared one's blocks depend on the tests before.)
+TEST(ContextCreate, AllocationsPreferMemoryUsedBefore) {
+  TempDir dir;
+  ContextOptions options;
+  options.validation = true;
+  options.pipelineCacheDir = dir.path;
+  auto ctx = Context::create(options);
+  Buffer small = ctx->createBuffer(1u << 20);     // a standard block (64 MiB), its tail unused
+  { Buffer big = ctx->createBuffer(70u << 20); }  // a block of its own, then empty (kept)
+  EXPECT_EQ(ctx->memoryStats().blocks, 2u);
+  EXPECT_EQ(ctx->memoryStats().largestReusedFreeBytes, size_t(70u) << 20);
+  // In the emptied block, though the standard block's tail comes first: 62 MiB of the used
+  // range left (the tail would have left all 70).
+  Buffer rects = ctx->createBuffer(8u << 20);
+  EXPECT_EQ(ctx->memoryStats().largestReusedFreeBytes, size_t(62u) << 20);
+  Buffer keys = ctx->createBuffer(24u << 20);
+  EXPECT_EQ(ctx->memoryStats().largestReusedFreeBytes, size_t(38u) << 20);
+  // What no used range holds goes to a tail (the standard block's), not to a new block.
+  Buffer tail = ctx->createBuffer(50u << 20);
+  EXPECT_EQ(ctx->memoryStats().blocks, 2u);
+  EXPECT_EQ(ctx->memoryStats().largestReusedFreeBytes, size_t(38u) << 20);
+  EXPECT_EQ(ctx->validationMessages(), 0u);
+}
+
 TEST(ContextCreate, PipelineCacheFileIsWrittenAndReused) {
   TempDir dir;
   ContextOptions options;
