@@ -740,22 +740,25 @@ void Renderer::renderWorld(const state::World& world) {
   for (size_t i = 0; i < fr.strings.size(); ++i)
     if (auto it = namedSpace.find(fr.strings[i]); it != namedSpace.end())
       spaceOfString[i] = it->second;
-  WordBuffer spaceW{spaceOfString}, matW, lightW, msgW;
+  WordBuffer spaceW{spaceOfString}, matW, lightW;
   for (const auto& m : fr.matrices)
     for (float f : m) matW.w.push_back(fbits(f));
   for (const abi::TslLight& l : fr.lights) {
     lightW.w.insert(lightW.w.end(), {l.shaderType, l.params, l.flags, l.categories});
   }
-  // printf records (shading_abi.h): word 0 words used, word 1 capacity.
-  msgW.w.assign(std::max<uint32_t>(options_.printfWords, 2u), 0);
-  msgW.w[1] = uint32_t(msgW.w.size());
+  // printf records (shading_abi.h): word 0 words used, word 1 capacity. Only those two are
+  // uploaded: the records are read back up to the words used, and the rest of the buffer
+  // stays untouched memory in frames that print nothing (1 MiB of host and of device memory).
+  const uint32_t msgCapacity = std::max<uint32_t>(options_.printfWords, 4u);
+  const uint32_t msgHeader[2] = {0u, msgCapacity};
   size_t printfLost = 0;
   vk::Buffer paramsBuf = fr.params.upload(ctx(), "params");
   vk::Buffer lightsBuf = lightW.upload(ctx(), "lights");
   vk::Buffer listsBuf = fr.lightLists.upload(ctx(), "lightLists");
   vk::Buffer matBuf = matW.upload(ctx(), "matrices");
   vk::Buffer spaceBuf = spaceW.upload(ctx(), "spaceOfString");
-  vk::Buffer msgBuf = msgW.upload(ctx(), "messages");
+  vk::Buffer msgBuf = ctx().createBuffer(size_t(msgCapacity) * 4, "messages");
+  ctx().upload(msgBuf, msgHeader, sizeof msgHeader);
   vk::Buffer primBuf = fr.prims.upload(ctx(), "prims");
 
   // Built on another thread since the frame began (see hiderReady).
@@ -900,7 +903,7 @@ void Renderer::renderWorld(const state::World& world) {
     ctx().submit(*cl);
     st.hostMs["gpu wait"] += msSince(ts);
     for (const vk::PassTime& p : ctx().takePassTimes()) st.gpuMs[p.name] += p.ms;
-    printfLost += flushPrintf(msgBuf, msgW.w.size(), fr.strings);
+    printfLost += flushPrintf(msgBuf, msgCapacity, fr.strings);
     st.grids += batchGrids.size();
     ++st.batches;
     if (options_.progress)
