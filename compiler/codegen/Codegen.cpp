@@ -2529,14 +2529,28 @@ class Gen {
            "    if ((tsl_lightRecord(li).flags & TSL_LIGHT_ON) == 0u) continue;\n"
            "    tsl_callLight(li, g_P, g_N);\n    g_Ci += l_Cl;\n  }\n";
     }
-    s += "  if (tsl_k < tsl_n) {\n"
-         "    tsl_wv(TSL_ROW_P, g_P);\n    tsl_wv(TSL_ROW_N, g_N);\n"
-         "    tsl_wv(TSL_ROW_CI, g_Ci);\n    tsl_wv(TSL_ROW_OI, g_Oi);\n";
+    // Each row written back is a store per point (on lavapipe a loop over the lanes): P only
+    // where a member assigns it (the row holds it otherwise), N where the caller reads it.
+    s += "  if (tsl_k < tsl_n) {\n";
+    if (assignsGlobal("P")) s += "    tsl_wv(TSL_ROW_P, g_P);\n";
+    if (g_.writeNormals) s += "    tsl_wv(TSL_ROW_N, g_N);\n";
+    s += "    tsl_wv(TSL_ROW_CI, g_Ci);\n    tsl_wv(TSL_ROW_OI, g_Oi);\n";
     s += outputRows(g_.displacement, "tsl_grid.displacementParams");
     s += outputRows(g_.surface, "tsl_grid.surfaceParams");
     s += outputRows(g_.atmosphere, "tsl_grid.atmosphereParams");
     s += "  }\n}\n#endif\n";
     return s;
+  }
+  // Whether the displacement, surface or atmosphere shader assigns global `name` (Sema marks
+  // the global on an assignment or an output argument).
+  bool assignsGlobal(const std::string& name) const {
+    for (const GroupMember* m : {g_.displacement, g_.surface, g_.atmosphere}) {
+      if (!m) continue;
+      if (!m->module) return true;
+      for (const auto& v : m->module->vars)
+        if (v->role == VarRole::Global && v->name == name && v->assigned) return true;
+    }
+    return false;
   }
   // Output parameters bound to a point-block row (header word = row) are written back
   // there: arbitrary output variables (AOVs) and what a later pass may read.

@@ -33,6 +33,7 @@ struct GroupInput {
   // to queries->uniforms.
   bool hoistUniforms = true;
   const std::vector<GroupDesc::FixedLight>* fixedLights = nullptr;  // GroupDesc::fixedLights
+  bool writeNormals = true;                                         // GroupDesc::writeNormals
 };
 
 // Fills valueOffset/words and returns the parameter block size in words.

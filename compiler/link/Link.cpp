@@ -148,6 +148,7 @@ std::string link(const GroupDesc& group, const std::function<uint32_t(const std:
     in.hoistUniforms = group.hoistUniforms && !(env && std::string(env) == "0");
   }
   if (group.fixedLights) in.fixedLights = &*group.fixedLights;
+  in.writeNormals = group.writeNormals;
   bool ok = true;
   auto make = [&](const CompiledShader* s, const std::string& prefix,
                   const std::optional<InstanceValues>* values) -> GroupMember* {

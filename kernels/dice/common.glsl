@@ -77,9 +77,9 @@ bool degenerate(vec3 dPdu, vec3 dPdv) {
 void writeGlobals(Grid g, uint k, float u, float v, vec3 P, vec3 dPdu, vec3 dPdv, vec3 fallbackNg) {
   vec3 Ng = degenerate(dPdu, dPdv) ? fallbackNg : cross(dPdu, dPdv);
   // N, Ci and Oi are not written: the shading kernel takes N = Ng unless TSL_GRID_HAS_N (then
-  // the "N" primvar fills the row) and writes N, Ci and Oi itself; Cs and Os come from
-  // primitive-variable records (geom::builtinRows) or, constant, with the grid record
-  // (TSL_GRID_CS_CONSTANT). Stores dominate dicing.
+  // the "N" primvar fills the row) and writes Ci and Oi (N where asked) itself; Cs and Os
+  // come from primitive-variable records (geom::builtinRows) or, constant, with the grid
+  // record (TSL_GRID_CS_CONSTANT). Stores dominate dicing.
   put3(g, TSL_ROW_P, k, P);
   put3(g, TSL_ROW_NG, k, Ng);
   // The other globals only where a kernel of the frame reads them (DICE_GLOBALS, the union

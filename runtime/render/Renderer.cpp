@@ -653,6 +653,7 @@ void Renderer::renderWorld(const state::World& world) {
     desc.atmosphereValues = g.atmosphereValues;
     desc.lightValues = lightTypeValues;
     desc.fixedLights = g.fixedLights;
+    desc.writeNormals = false;  // nothing reads N after shading (project.comp: P, Ci, Oi)
     std::string error;
     if (const char* dump = std::getenv("TESSERA_DUMP_GROUPS")) {
       // Debugging aid: the linked GLSL of each shading group.

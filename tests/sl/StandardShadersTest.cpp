@@ -166,6 +166,56 @@ TEST(StandardShaders, GroupsReadOnlyTheOptionalGlobalsTheirCodeUses) {
   EXPECT_EQ(glsl.find("g_s = tsl_rf(TSL_ROW_S);"), std::string::npos);
 }
 
+// The kernel writes P back only where a member assigns it (directly or through an output
+// argument): otherwise its row already holds it. N is written unless the caller turns it off
+// (the renderer reads nothing but P, Ci and Oi after shading).
+TEST(StandardShaders, GroupsWriteBackOnlyTheGlobalsThatChange) {
+  auto plastic = compileStandard("plastic"), dist = compileStandard("distantlight");
+  ASSERT_TRUE(plastic && dist);
+  std::vector<Diagnostic> diags;
+  CompileOptions co;
+  co.buildSpirv = false;
+  auto moves =
+      compileSource("surface moves() { P += 0.1 * normalize(N); Ci = Cs; }", "moves.sl", co, diags);
+  auto viaOutput = compileSource(
+      "void nudge(output point q) { q += vector(0, 0, 1); }\n"
+      "surface viaoutput() { nudge(P); Ci = Cs; }",
+      "viaoutput.sl", co, diags);
+  auto bumps =
+      compileSource("displacement bumps() { P += 0.1 * normalize(N); N = calculatenormal(P); }",
+                    "bumps.sl", co, diags);
+  ASSERT_TRUE(moves && viaOutput && bumps) << formatDiagnostics(diags);
+  auto link = [&](const CompiledShader* displacement, const CompiledShader* surface,
+                  bool writeNormals) {
+    GroupDesc g;
+    g.displacement = displacement;
+    g.surface = surface;
+    g.lights = {dist.get()};
+    g.writeNormals = writeNormals;
+    Interner in;
+    std::string glsl = linkGroup(g, std::ref(in));
+    EXPECT_FALSE(glsl.empty());
+    return glsl;
+  };
+  const std::string writesP = "tsl_wv(TSL_ROW_P, g_P);", writesN = "tsl_wv(TSL_ROW_N, g_N);";
+  std::string glsl = link(nullptr, plastic.get(), true);
+  EXPECT_EQ(glsl.find(writesP), std::string::npos);
+  EXPECT_NE(glsl.find(writesN), std::string::npos);
+  EXPECT_NE(glsl.find("tsl_wv(TSL_ROW_CI, g_Ci);"), std::string::npos);
+  EXPECT_NE(glsl.find("tsl_wv(TSL_ROW_OI, g_Oi);"), std::string::npos);
+  glsl = link(nullptr, plastic.get(), false);
+  EXPECT_EQ(glsl.find(writesN), std::string::npos);
+  EXPECT_NE(link(nullptr, moves.get(), false).find(writesP), std::string::npos);
+  EXPECT_NE(link(nullptr, viaOutput.get(), false).find(writesP), std::string::npos);
+  EXPECT_NE(link(bumps.get(), plastic.get(), false).find(writesP), std::string::npos);
+  expectValidGroup([&] {
+    GroupDesc g;
+    g.surface = plastic.get();
+    g.writeNormals = false;
+    return g;
+  }());
+}
+
 TEST(StandardShaders, TsoRoundTrip) {
   auto spot = compileStandard("spotlight");
   ASSERT_TRUE(spot);

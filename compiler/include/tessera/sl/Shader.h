@@ -180,12 +180,17 @@ struct GroupDesc {
     uint32_t type = 0;      // its TslLight.shaderType
   };
   std::optional<std::vector<FixedLight>> fixedLights;
+  // Whether the kernel writes N back to the point blocks (P is written only where a member
+  // assigns it: otherwise the row already holds it). The renderer reads nothing but P, Ci
+  // and Oi after shading and turns it off; tools that show N (tessera-shade) keep it.
+  bool writeNormals = true;
 };
 
 // Returns the GLSL source of one compute kernel (local size TSL_MAX_GRID_POINTS, buffers and
 // push constants of kernels/include/tessera/shading_abi.h) that shades every grid of a batch:
 // displacement, then surface (whose illuminance loops call the lights), then atmosphere,
-// writing P, N, Ci, Oi back to the point blocks. `intern` maps a string to its frame-wide id.
+// writing Ci, Oi (and P where assigned, N unless GroupDesc::writeNormals is off) back to the
+// point blocks. `intern` maps a string to its frame-wide id.
 std::string linkGroup(const GroupDesc& group,
                       const std::function<uint32_t(const std::string&)>& intern);
 
