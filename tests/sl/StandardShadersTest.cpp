@@ -20,6 +20,16 @@ std::unique_ptr<CompiledShader> compileStandard(const std::string& name) {
   return s;
 }
 
+// A shader given as source, checked without SPIR-V of its own (the tests link it into groups).
+std::unique_ptr<CompiledShader> compileInline(const std::string& source, const std::string& file) {
+  std::vector<Diagnostic> diags;
+  CompileOptions o;
+  o.buildSpirv = false;
+  auto s = compileSource(source, file, o, diags);
+  EXPECT_TRUE(s) << file << ":\n" << formatDiagnostics(diags);
+  return s;
+}
+
 struct Interner {
   std::map<std::string, uint32_t> ids;
   uint32_t operator()(const std::string& s) {
@@ -128,15 +138,10 @@ TEST(StandardShaders, GroupsLinkAndValidate) {
 TEST(StandardShaders, GroupsReadOnlyTheOptionalGlobalsTheirCodeUses) {
   auto plastic = compileStandard("plastic"), dist = compileStandard("distantlight");
   ASSERT_TRUE(plastic && dist);
-  std::vector<Diagnostic> diags;
-  CompileOptions co;
-  co.buildSpirv = false;
-  auto uvs =
-      compileSource("surface uvs() { Ci = color(u, t, length(dPdu)); }", "uvs.sl", co, diags);
-  ASSERT_TRUE(uvs) << formatDiagnostics(diags);
+  auto uvs = compileInline("surface uvs() { Ci = color(u, t, length(dPdu)); }", "uvs.sl");
   // A derivative divides by du: the library function that does reads g_du, not the shader.
-  auto deriv = compileSource("surface deriv() { Ci = Du(s); }", "deriv.sl", co, diags);
-  ASSERT_TRUE(deriv) << formatDiagnostics(diags);
+  auto deriv = compileInline("surface deriv() { Ci = Du(s); }", "deriv.sl");
+  ASSERT_TRUE(uvs && deriv);
   auto read = [&](const CompiledShader* surface, std::string* glsl) {
     GroupDesc g;
     g.surface = surface;
@@ -172,19 +177,14 @@ TEST(StandardShaders, GroupsReadOnlyTheOptionalGlobalsTheirCodeUses) {
 TEST(StandardShaders, GroupsWriteBackOnlyTheGlobalsThatChange) {
   auto plastic = compileStandard("plastic"), dist = compileStandard("distantlight");
   ASSERT_TRUE(plastic && dist);
-  std::vector<Diagnostic> diags;
-  CompileOptions co;
-  co.buildSpirv = false;
-  auto moves =
-      compileSource("surface moves() { P += 0.1 * normalize(N); Ci = Cs; }", "moves.sl", co, diags);
-  auto viaOutput = compileSource(
+  auto moves = compileInline("surface moves() { P += 0.1 * normalize(N); Ci = Cs; }", "moves.sl");
+  auto viaOutput = compileInline(
       "void nudge(output point q) { q += vector(0, 0, 1); }\n"
       "surface viaoutput() { nudge(P); Ci = Cs; }",
-      "viaoutput.sl", co, diags);
-  auto bumps =
-      compileSource("displacement bumps() { P += 0.1 * normalize(N); N = calculatenormal(P); }",
-                    "bumps.sl", co, diags);
-  ASSERT_TRUE(moves && viaOutput && bumps) << formatDiagnostics(diags);
+      "viaoutput.sl");
+  auto bumps = compileInline(
+      "displacement bumps() { P += 0.1 * normalize(N); N = calculatenormal(P); }", "bumps.sl");
+  ASSERT_TRUE(moves && viaOutput && bumps);
   auto link = [&](const CompiledShader* displacement, const CompiledShader* surface,
                   bool writeNormals) {
     GroupDesc g;

@@ -64,9 +64,11 @@
  *   - Order: displacement, surface (its illuminance loops, diffuse(), specular() ... call
  *     the grid's lights), atmosphere; a shader whose parameter-block offset is TSL_NONE is
  *     skipped.
- *   - Writes rows P, N, CI, OI of points k < nu*nv, and the value of every output parameter
- *     of the displacement, surface and atmosphere whose header word is a row (not TSL_NONE
- *     nor kParamDefault): give an output a row of its own and it comes back (AOVs).
+ *   - Writes rows CI, OI of points k < nu*nv (P too where a member assigns it, else the row
+ *     already holds it; N unless GroupDesc::writeNormals is off), and the value of every
+ *     output parameter of the displacement, surface and atmosphere whose header word is a row
+ *     (not TSL_NONE nor kParamDefault): give an output a row of its own and it comes back
+ *     (AOVs).
  *   - Parameter block word 0 ("shader" space) is the matrix index of shader -> current;
  *     grid.objectToCurrent is object -> current; the compiler inverts where it needs the
  *     other direction. spaceOfString[id] (id < its length) is the index of current -> the
