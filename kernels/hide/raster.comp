@@ -32,8 +32,8 @@ layout(std430, binding = 6) buffer Stats { uint stats[]; };
 layout(std430, binding = 7) writeonly buffer SampleColor { vec4 sampleColor[]; };
 // Contested sample bits: word pixInBand * MASK_WORDS + s / 32, bit s % 32.
 layout(std430, binding = 8) buffer Contested { uint contested[]; };
-// band_bin.comp: the slots touching each band (workgroup g runs slot bandSlots[band *
-// numSlots + g]), and their count per band.
+// band_bin.comp: the slots touching each band, and per band (texels 2 band, 2 band + 1) their
+// count, where band_args.comp split the list, and the dispatch arguments.
 layout(binding = 9) uniform usamplerBuffer bandSlots;  // R32UI
 layout(binding = 10) uniform usamplerBuffer bandInfo;  // RGBA32UI
 
@@ -97,10 +97,17 @@ vec2 slabExtent(vec2 xr, SlabEdge e, float ya, float yb) {
 
 void main() {
   uint group = hideGroupIndex(), slot = group;
-  if (pc.binned != 0u)
-    slot = group < texelFetch(bandInfo, int(pc.band)).x
-               ? texelFetch(bandSlots, int(pc.band * pc.numSlots + group)).x
-               : HIDE_INVALID;
+  if (pc.binned != 0u) {
+    // The band's list, split where its cost halves (band_args.comp): the first half of the
+    // workgroups runs the entries before the split, the second half those after it.
+    uvec2 listed = texelFetch(bandInfo, int(2u * pc.band)).xy;  // count, split
+    uint count = listed.x, split = listed.y, half0 = max(split, count - split);
+    uint entry = group < half0 ? (group < split ? group : HIDE_INVALID)
+                               : (group - half0 < count - split ? split + group - half0 : HIDE_INVALID);
+    // (The fetch runs whatever the condition on lavapipe: its index stays in the list.)
+    uint at = pc.band * pc.numSlots + (entry != HIDE_INVALID ? entry : 0u);
+    slot = entry != HIDE_INVALID ? texelFetch(bandSlots, int(at)).x : HIDE_INVALID;
+  }
   uint k = gl_LocalInvocationID.x;
   uint hits = 0u;
   uint v00 = slot * HIDE_POOL_VERTS + k;

@@ -16,8 +16,9 @@ layout(local_size_x = 256) in;
 layout(std430, binding = 4) writeonly buffer Rects { uvec2 rects[]; };
 layout(std430, binding = 5) buffer Counts { uint counts[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
-// Region rows [x, y] the slot's opaque micropolygons reach (x > y: none), for band_bin.comp.
-layout(std430, binding = 7) writeonly buffer SlotRows { uvec2 slotRows[]; };
+// Region rows [x, y] the slot's opaque micropolygons reach (x > y: none) and the raster's
+// estimated cost of them (z), for band_bin.comp.
+layout(std430, binding = 7) writeonly buffer SlotRows { uvec4 slotRows[]; };
 layout(std430, binding = 8) writeonly buffer TileFlags { uint tileFlags[]; };
 
 #include "hide/micropolygon.glsl"
@@ -28,7 +29,7 @@ layout(push_constant) uniform Push {
   uint numSlots, allLayered;
 } pc;
 
-shared uint sharedVisible, sharedTransparent, sharedSmooth, sharedRow0, sharedRow1;
+shared uint sharedVisible, sharedTransparent, sharedSmooth, sharedRow0, sharedRow1, sharedCost;
 
 bool opaque(uint v) {
   return all(greaterThanEqual(vec3(hideVerts1(v).zw, hideVerts2(v)), vec3(HIDE_OPAQUE)));
@@ -46,6 +47,7 @@ void main() {
     sharedSmooth = 0u;
     sharedRow0 = HIDE_INVALID;
     sharedRow1 = 0u;
+    sharedCost = 0u;
   }
   barrier();
   uvec4 info = slot < pc.numSlots ? hideGridInfo(slot) : uvec4(0u);
@@ -58,6 +60,7 @@ void main() {
   // shared-memory atomic is a loop over the lanes, taken or not (five of them were most of
   // this pass).
   uint visible = 0u, transparentCount = 0u, smoothCount = 0u, row0 = HIDE_INVALID, row1 = 0u;
+  uint cost = 0u;
   uvec2 tileLo = uvec2(0xFFFFu), tileHi = uvec2(0u);  // occupancy tiles of the rectangle
   if (live) {
     vec3 p00 = hideVerts0(v00).xyz, p10 = hideVerts0(v00 + 1u).xyz;
@@ -97,6 +100,13 @@ void main() {
       if (!transparent) {
         row0 = l.y;
         row1 = h.y;
+        // The strata raster.comp will test: about 16 a pixel of area and 4 a pixel of
+        // perimeter with 4 x 4 samples (22 a micropolygon at 1080p: 18.8M strata for 853k);
+        // the micropolygons' rectangles overrated the slivers along silhouettes by half.
+        float a = 0.5 * (abs(hideArea(p00.xy, p10.xy, p11.xy)) + abs(hideArea(p00.xy, p11.xy, p01.xy)));
+        float perimeter = distance(p00.xy, p10.xy) + distance(p10.xy, p11.xy) +
+                          distance(p11.xy, p01.xy) + distance(p01.xy, p00.xy);
+        cost = uint(min(16.0 * a + 4.0 * perimeter, 1023.0)) + 1u;
         smoothCount = (info.z & TSL_GRID_CONSTANT_SHADING) == 0u ? 1u : 0u;
       }
     }
@@ -107,6 +117,7 @@ void main() {
   smoothCount = subgroupAdd(smoothCount);
   row0 = subgroupMin(row0);
   row1 = subgroupMax(row1);
+  cost = subgroupAdd(cost);
   // Occupancy: each kept micropolygon marks the tiles of its own rectangle (1-4 stores, lane
   // by lane on lavapipe; a subgroup's union marked one tile a lane cost as much in reductions
   // and marks more).
@@ -119,6 +130,7 @@ void main() {
     atomicAdd(sharedSmooth, smoothCount);
     atomicMin(sharedRow0, row0);
     atomicMax(sharedRow1, row1);
+    atomicAdd(sharedCost, cost);
   }
   barrier();
   if (k == 0u && slot < pc.numSlots) {
@@ -126,6 +138,6 @@ void main() {
     atomicAdd(stats[1], sharedVisible);
     atomicAdd(stats[4], sharedTransparent);
     atomicAdd(stats[5], sharedSmooth);
-    slotRows[slot] = uvec2(sharedRow0, sharedRow1);
+    slotRows[slot] = uvec4(sharedRow0, sharedRow1, sharedCost, 0u);
   }
 }

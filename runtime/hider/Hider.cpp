@@ -151,8 +151,8 @@ class HiderImpl final : public Hider {
     // the other filters are built the first time a frame needs them.
     resolveKernels_[0] = hostAsync([this] {
       setup_ = kernel(ctx_, "hide/setup.comp", "", 9, sizeof(SetupPush), poolKinds(9));
-      bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 4, sizeof(ScanPush));
-      bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 1, sizeof(ScanPush));
+      bandBin_ = kernel(ctx_, "hide/band_bin.comp", "", 5, sizeof(ScanPush));
+      bandArgs_ = kernel(ctx_, "hide/band_args.comp", "", 2, sizeof(ScanPush));
     });
     resolveKernels_[1] = hostAsync([this] { rasterKernel(false); });
     resolveKernels_[2] = hostAsync([this] { filterKernel(kColourByName); });
@@ -206,6 +206,7 @@ class HiderImpl final : public Hider {
     image.originY = cropY0_;
     size_t pixels = size_t(image.width) * image.height;
     stats_.bands = 0;
+    stats_.rasterSplits.clear();
     if (pixels == 0) return finish(image);
     if (slots_ == 0) reserve(*ctx_.begin(), 1);  // keeps the passes uniform for empty frames
 
@@ -223,7 +224,7 @@ class HiderImpl final : public Hider {
     vk::Buffer offsets = ctx_.createBuffer((regionPixels + 1) * 4, "hider.offsets");
     vk::Buffer statsBuf = ctx_.createBuffer(kStatsBytes, "hider.stats");
     vk::Buffer rowOffsets = ctx_.createBuffer((size_t(rh) + 1) * 4, "hider.rowOffsets");
-    vk::Buffer slotRows = ctx_.createBuffer(size_t(numSlots) * 8, "hider.slotRows");
+    vk::Buffer slotRows = ctx_.createBuffer(size_t(numSlots) * 16, "hider.slotRows");
     // Occupancy tiles of the region (kernels/hide/common.glsl), marked by setup.comp.
     const uint64_t tilesX = ceilDiv(rw, kTile), tilesY = ceilDiv(rh, kTile);
     vk::Buffer tileFlags = ctx_.createBuffer(tilesX * tilesY * 4, "hider.tileFlags");
@@ -405,7 +406,7 @@ class HiderImpl final : public Hider {
     const uint32_t numBands = uint32_t(bands.size());
     const uint64_t bandSlotBytes = uint64_t(numBands) * numSlots * 4;
     const bool binned = numBands > 1 && bandSlotBytes <= std::min<uint64_t>(maxBinding_, 64 << 20);
-    vk::Buffer bandRows, bandInfo, bandSlots;
+    vk::Buffer bandRows, bandInfo, bandSlots, bandCosts;
     if (binned) {
       std::vector<uint32_t> rows;
       for (const Band& b : bands) {
@@ -414,17 +415,20 @@ class HiderImpl final : public Hider {
       }
       bandRows = ctx_.createBuffer(rows.size() * 4, "hider.bandRows");
       ctx_.upload(bandRows, rows.data(), rows.size() * 4);
-      bandInfo = ctx_.createBuffer(size_t(numBands) * 16, "hider.bandInfo");
+      // Per band (band_bin.comp, band_args.comp): count, split point, estimated raster cost
+      // before and after it; raster.comp's dispatch arguments, the largest entry's cost.
+      bandInfo = ctx_.createBuffer(size_t(numBands) * 32, "hider.bandInfo");
       bandSlots = ctx_.createBuffer(bandSlotBytes, "hider.bandSlots");
+      bandCosts = ctx_.createBuffer(bandSlotBytes, "hider.bandCosts");
       cmd->fill(bandInfo, 0, bandInfo.size(), 0);
       cmd->barrier();
       cmd->beginPass("hide.bin");
       ScanPush bp{numSlots, {numBands, 0, 0}};
-      vk::BufferRange bb[] = {slotRows, bandRows, bandInfo, bandSlots};
+      vk::BufferRange bb[] = {slotRows, bandRows, bandInfo, bandSlots, bandCosts};
       dispatch2D(*cmd, *bandBin_, bb, &bp, sizeof(bp), ceilDiv(numSlots, 64));
       cmd->barrier();
-      ScanPush ap{numBands, {0, 0, 0}};
-      vk::BufferRange ab[] = {bandInfo};
+      ScanPush ap{numBands, {numSlots, 0, 0}};
+      vk::BufferRange ab[] = {bandInfo, bandCosts};
       cmd->dispatch(*bandArgs_, ab, &ap, sizeof(ap), ceilDiv(numBands, 64));
       cmd->endPass();
       cmd->barrier();
@@ -469,7 +473,8 @@ class HiderImpl final : public Hider {
                                rects,     sampleKeys,     statsBuf,     sampleColor,
                                contested, bandSlotsOrAny, bandInfoOrAny};
       if (binned)
-        cmd->dispatchIndirect(raster, rsb, &rsp, sizeof(rsp), bandInfo, size_t(bandIndex) * 16 + 4);
+        cmd->dispatchIndirect(raster, rsb, &rsp, sizeof(rsp), bandInfo,
+                              size_t(bandIndex) * 32 + 16);
       else
         dispatch2D(*cmd, raster, rsb, &rsp, sizeof(rsp), slots_);
       ++bandIndex;
@@ -558,6 +563,14 @@ class HiderImpl final : public Hider {
       ctx_.download(outDepth, image.z.data(), pixels * 4);
     ctx_.download(statsBuf, counters, kStatsBytes);
     stats_.sampleHits += counters[2];
+    if (binned) {
+      std::vector<uint32_t> info(size_t(numBands) * 8);
+      ctx_.download(bandInfo, info.data(), info.size() * 4);
+      for (uint32_t b = 0; b < numBands; ++b) {
+        const uint32_t* w = &info[size_t(b) * 8];
+        stats_.rasterSplits.push_back({w[0], w[1], w[2], w[3], w[7]});
+      }
+    }
     return finish(image);
   }
 

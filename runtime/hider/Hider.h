@@ -150,6 +150,14 @@ struct HiderStats {
   uint64_t sampleHits = 0;            // (sample, micropolygon) pairs found covering
   uint64_t grids = 0;
   int bands = 0;  // bucket-row bands of the last resolve()
+  // Per band of the last resolve() whose raster ran on a list of grids: the estimated raster
+  // cost of the list before and after the point where it was split between the two halves of
+  // the dispatch (kernels/hide/band_args.comp), and the largest single entry's cost.
+  struct RasterSplit {
+    uint32_t entries = 0, split = 0;
+    uint64_t before = 0, after = 0, largest = 0;
+  };
+  std::vector<RasterSplit> rasterSplits;
 };
 
 class Hider {

@@ -901,6 +901,41 @@ TEST_F(GpuTest, HiderBandsAndBatchesDoNotChangeTheImage) {
   }
 }
 
+// Each band's raster runs on the list of grids reaching it, split between the two halves of the
+// dispatch where the estimated cost halves (llvmpipe gives each of its two threads one half):
+// with grids of very different cost in the list (a disc of few large micropolygons over one
+// of many small ones), the halves' costs differ by at most one entry's, the split is not the
+// list's middle everywhere, and the image is the one-band image.
+TEST_F(GpuTest, HiderSplitsEachBandsRasterWhereItsCostHalves) {
+  HiderOptions o = baseOptions(240, 180);
+  auto grids = discGrids(120.0, 90.0, 85.0, 12, 3, 4, 3.0f, {0.7f, 0.2f, 0.4f},
+                         TSL_GRID_TWO_SIDED | TSL_GRID_CONSTANT_SHADING);
+  auto fine = discGrids(105.0, 80.0, 60.0, 60, 9, 16, 2.0f, {0.2f, 0.6f, 0.3f},
+                        TSL_GRID_TWO_SIDED | TSL_GRID_CONSTANT_SHADING);
+  grids.insert(grids.end(), fine.begin(), fine.end());
+  HiderStats one, many;
+  Image a = hideGrids(ctx(), o, grids, 1, &one);
+  EXPECT_TRUE(one.rasterSplits.empty());  // one band: no lists
+  o.sampleMemoryBytes = 1 << 20;          // bands of a few rows
+  Image b = hideGrids(ctx(), o, grids, 5, &many);
+  ASSERT_GT(many.bands, 3);
+  ASSERT_EQ(many.rasterSplits.size(), size_t(many.bands));
+  int offMiddle = 0;
+  for (size_t i = 0; i < many.rasterSplits.size(); ++i) {
+    const HiderStats::RasterSplit& r = many.rasterSplits[i];
+    SCOPED_TRACE("band " + std::to_string(i));
+    ASSERT_LE(r.split, r.entries);
+    if (r.entries == 0) continue;
+    EXPECT_GE(r.largest, 1u);
+    EXPECT_LE(r.before > r.after ? r.before - r.after : r.after - r.before, r.largest);
+    if (2 * r.split != r.entries && 2 * r.split != r.entries + 1 && 2 * r.split + 1 != r.entries)
+      ++offMiddle;
+  }
+  EXPECT_GT(offMiddle, 0) << "every split at the list's middle: the costs were not used";
+  for (size_t i = 0; i < a.rgba.size(); ++i) ASSERT_NEAR(a.rgba[i], b.rgba[i], 1e-6) << i;
+  for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], b.z[i]) << i;
+}
+
 // The pool size hint (Hider::expectGrids) only changes how the pool is allocated: exact,
 // too small (the pool still grows) or too large, the image is the same.
 TEST_F(GpuTest, HiderPoolSizeHintDoesNotChangeTheImage) {
