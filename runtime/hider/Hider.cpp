@@ -66,6 +66,7 @@ struct FilterPush {
   uint32_t jitter;
   float qOne, qMin, qMax, qDither;  // HiderOptions::quantizeBytes (filter.comp QUANTIZE)
   uint32_t qSeed;
+  uint32_t splitBlock, halfGroups;  // Hider.cpp filterSplit
 };
 
 constexpr size_t kStatsBytes = 32;
@@ -207,6 +208,7 @@ class HiderImpl final : public Hider {
     size_t pixels = size_t(image.width) * image.height;
     stats_.bands = 0;
     stats_.rasterSplits.clear();
+    stats_.filterSplits.clear();
     if (pixels == 0) return finish(image);
     if (slots_ == 0) reserve(*ctx_.begin(), 1);  // keeps the passes uniform for empty frames
 
@@ -522,6 +524,8 @@ class HiderImpl final : public Hider {
         cmd->barrier();
       }
       cmd->beginPass("filter");
+      const FilterSplit fs =
+          filterSplit(touched, uint32_t(tilesX), b.out0, b.out1 - b.out0, uint32_t(image.width));
       FilterPush fp{regionX0_,
                     regionY0_,
                     rw,
@@ -541,12 +545,12 @@ class HiderImpl final : public Hider {
                     q.min,
                     q.max,
                     q.dither,
-                    q.ditherSeed};
+                    q.ditherSeed,
+                    fs.splitBlock,
+                    fs.halfGroups};
       vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, tileFlags, mpColour};
-      dispatch2D(*cmd, filter, fb, &fp, sizeof(fp),
-                 ceilDiv(uint64_t(ceilDiv(b.out1 - b.out0, kFilterBlockY)) *
-                             ceilDiv(image.width, kFilterBlockX),
-                         64));
+      dispatch2D(*cmd, filter, fb, &fp, sizeof(fp), 2 * uint64_t(fs.halfGroups));
+      stats_.filterSplits.push_back({fs.blocks, fs.splitBlock, fs.before, fs.after});
       cmd->endPass();
       cmd->barrier();
       if (opt_.progress) {  // one submission per band, so progress follows the GPU
@@ -663,6 +667,46 @@ class HiderImpl final : public Hider {
             out[size_t(d) * tilesX + x] = 1;
     return out;
   }
+  // Where filter.comp splits a band's blocks (2 x 2 output pixels, row-major) between the two
+  // halves of its dispatch: at the row of blocks where their estimated cost halves. llvmpipe
+  // gives each of its threads a fixed contiguous share of a dispatch's workgroups (see
+  // band_args.comp, the raster's split); a band's top half can hold all of an object and its
+  // bottom half none. A block whose footprint reaches a touched tile filters its 12 x 12 strata
+  // (cost 32); any other returns after its tile test (cost 1).
+  struct FilterSplit {
+    uint32_t blocks = 0, splitBlock = 0, halfGroups = 0;
+    uint64_t before = 0, after = 0;
+  };
+  FilterSplit filterSplit(const std::vector<uint8_t>& touched, uint32_t tilesX, uint32_t out0,
+                          uint32_t outRows, uint32_t outW) const {
+    const uint32_t blocksX = ceilDiv(outW, kFilterBlockX),
+                   blockRows = ceilDiv(outRows, kFilterBlockY);
+    std::vector<uint64_t> rowCost(blockRows, 0);
+    uint64_t total = 0;
+    for (uint32_t r = 0; r < blockRows; ++r) {
+      // Region row of the block row's first pixel (the region starts my_ rows above the crop).
+      const uint32_t ty = (out0 + r * kFilterBlockY + uint32_t(my_)) / kTile;
+      const uint8_t* tiles = &touched[size_t(ty) * tilesX];
+      uint64_t c = 0;
+      for (uint32_t bx = 0; bx < blocksX; ++bx)
+        c += tiles[(bx * kFilterBlockX + uint32_t(mx_)) / kTile] ? 32 : 1;
+      rowCost[r] = c;
+      total += c;
+    }
+    FilterSplit f;
+    f.blocks = blocksX * blockRows;
+    uint32_t split = 0;
+    uint64_t before = 0;
+    while (split < blockRows && 2 * before < total) before += rowCost[split++];
+    if (split > 0 && total - 2 * (before - rowCost[split - 1]) < 2 * before - total)
+      before -= rowCost[--split];
+    f.splitBlock = split * blocksX;
+    f.before = before;
+    f.after = total - before;
+    f.halfGroups = std::max(ceilDiv(f.splitBlock, 64u), ceilDiv(f.blocks - f.splitBlock, 64u));
+    return f;
+  }
+
   // The pixels of region rows [row0, row1) in touched tiles, as ranges of pixel indices within
   // the band (row-major, like the sample buffers), merged across gaps small enough that one
   // fill costs less than two; the whole band where that would take too many fills.

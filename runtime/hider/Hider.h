@@ -158,6 +158,13 @@ struct HiderStats {
     uint64_t before = 0, after = 0, largest = 0;
   };
   std::vector<RasterSplit> rasterSplits;
+  // Per band: the filter's output blocks, where they were split between the dispatch's halves
+  // and the estimated cost before and after (Hider.cpp filterSplit).
+  struct FilterSplit {
+    uint32_t blocks = 0, split = 0;
+    uint64_t before = 0, after = 0;
+  };
+  std::vector<FilterSplit> filterSplits;
 };
 
 class Hider {

@@ -936,6 +936,29 @@ TEST_F(GpuTest, HiderSplitsEachBandsRasterWhereItsCostHalves) {
   for (size_t i = 0; i < a.z.size(); ++i) ASSERT_EQ(a.z[i], b.z[i]) << i;
 }
 
+// The filter's blocks are split between the dispatch's halves where their estimated cost halves
+// (a block reaching an occupied tile costs 32 times an empty one): with a disc in the top
+// quarter of the frame the split lies there, not at the middle, the two sides' costs differ by
+// at most one row of blocks, and every pixel is still filtered once (the disc's coverage).
+TEST_F(GpuTest, HiderSplitsTheFilterWhereItsCostHalves) {
+  HiderOptions o = baseOptions(96, 96);
+  const double R = 10.3;
+  auto grids = discGrids(30.2, 14.7, R, 16, 16, 16, 4.0f, {1, 1, 1}, TSL_GRID_TWO_SIDED);
+  HiderStats stats;
+  Image im = hideGrids(ctx(), o, grids, 1, &stats);
+  ASSERT_EQ(stats.filterSplits.size(), 1u);
+  const HiderStats::FilterSplit& f = stats.filterSplits[0];
+  const uint32_t blocksX = 96 / 2;
+  EXPECT_EQ(f.blocks, blocksX * (96 / 2));
+  EXPECT_EQ(f.split % blocksX, 0u);  // at a row of blocks
+  EXPECT_LT(f.split, f.blocks / 3) << "the disc lies in the top quarter";
+  EXPECT_GT(f.split, 0u);
+  EXPECT_LE(f.before > f.after ? f.before - f.after : f.after - f.before, uint64_t(32) * blocksX);
+  EXPECT_NEAR(alphaSum(im), polygonArea(R, 16 * 15), 0.005 * kPi * R * R);
+  EXPECT_FLOAT_EQ(alphaAt(im, 30, 15), 1.0f);
+  EXPECT_FLOAT_EQ(alphaAt(im, 90, 90), 0.0f);
+}
+
 // The pool size hint (Hider::expectGrids) only changes how the pool is allocated: exact,
 // too small (the pool still grows) or too large, the image is the same.
 TEST_F(GpuTest, HiderPoolSizeHintDoesNotChangeTheImage) {
