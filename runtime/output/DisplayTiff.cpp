@@ -31,8 +31,11 @@ void onTiffError(const char* module, const char* fmt, va_list ap) {
   lastTiffError = std::string(module ? module : "libtiff") + ": " + buf;
 }
 
-// The deflate level of the strips: most of level 6's size at a third of its time.
-constexpr int kDeflateLevel = 4;
+// The deflate level of the strips (libdeflate): level 2 is the fastest here on rendered frames
+// (the 1080p bench sphere, 92% zero bytes after the predictor: 20.7 ms on one core against
+// 24.5 at level 1 and 24.2 at level 4, for 3% more bytes than level 4 and 7% more than level
+// 6, which takes 42 ms).
+constexpr int kDeflateLevel = 2;
 
 // Integer strips (8 and 16 bits) are encoded here on all cores and written raw, byte for byte
 // what libtiff's own codec would store: each row horizontally differenced per channel
