@@ -22,6 +22,7 @@
 #include "runtime/state/Camera.h"
 #include "runtime/state/SearchPath.h"
 #include "runtime/util/Parallel.h"
+#include "runtime/vk/HostReserve.h"
 #include "tessera/shading_abi.h"
 #include "tessera/sl/Shader.h"
 
@@ -630,6 +631,24 @@ void Renderer::renderWorld(const state::World& world) {
                    [](const GridRec& a, const GridRec& b) { return a.group < b.group; });
   st.hostMs["split"] += msSince(t0);
 
+  // The wait for the Vulkan device below (on a machine without a GPU, lavapipe loading LLVM:
+  // 20-30 ms after the split) touches the host memory the first batch's points will live in
+  // (vk::HostReserve): lavapipe imports it for the batch's block, whose first touch otherwise
+  // made the first batch's dice pass 30-45 ms instead of 6-8.
+  if (frames_ == 0 && vk::Context::cpuOnlyMachine() &&
+      context_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+    size_t firstBatch = 0;
+    for (const GridRec& g : grids) {
+      const size_t need = size_t(prims[g.desc.primitive].numRows) * TSL_MAX_GRID_POINTS * 4;
+      if (firstBatch + need > options_.maxBatchPointBytes) break;
+      firstBatch += need;
+    }
+    if (firstBatch > vk::Context::kOwnBlockRequestBytes)
+      vk::HostReserve::global().touch(firstBatch, [&] {
+        return context_.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+      });
+  }
+
   // ---- Link the groups that have grids ----
   t0 = Clock::now();
   std::vector<bool> used(groups.size(), false);
@@ -923,6 +942,7 @@ void Renderer::renderWorld(const state::World& world) {
   gridBuf = {};
   diceBuf = {};
   uniformsBuf = {};
+  vk::HostReserve::global().discard();  // (untaken: not a CPU device, or a smaller batch)
   lastImage_ = hider->resolve();
   for (const vk::PassTime& p : ctx().takePassTimes()) st.gpuMs[p.name] += p.ms;
   hider::HiderStats hs = hider->stats();

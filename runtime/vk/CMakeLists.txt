@@ -1,5 +1,5 @@
 # The Vulkan compute core. Nothing outside this folder includes <vulkan/vulkan.h>.
-add_library(tessera_vk STATIC Context.cpp)
+add_library(tessera_vk STATIC Context.cpp HostReserve.cpp)
 target_include_directories(tessera_vk PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tessera_vk PUBLIC tessera_spirv PRIVATE Vulkan::Vulkan Threads::Threads)
 

@@ -8,6 +8,7 @@
 //   a dispatch + submit costs a few Vulkan calls, not object creation;
 // - pipelines are memoised by SPIR-V hash and built through a VkPipelineCache saved on disk.
 #include "runtime/vk/Context.h"
+#include "runtime/vk/HostReserve.h"
 #include "runtime/vk/HostVector.h"
 
 #include <sys/mman.h>
@@ -132,7 +133,8 @@ constexpr VkBufferUsageFlags kBufferUsage =
     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
     VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
     VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
-constexpr VkDeviceSize kBlockSize = 64ull << 20;       // standard sub-allocation block
+constexpr VkDeviceSize kBlockSize = 64ull << 20;  // standard sub-allocation block
+static_assert(Context::kOwnBlockRequestBytes == kBlockSize / 2);
 constexpr size_t kKeptEmptyBytes = size_t(512) << 20;  // empty blocks kept for reuse, at most
 constexpr VkDeviceSize kStagingBytes = 32ull << 20;    // staging chunk for non-mappable memory
 constexpr uint32_t kQueriesPerPool = 256;
@@ -154,6 +156,7 @@ struct MemoryBlock {
   VkDeviceSize used = 0;
   VkDeviceSize everUsedEnd = 0;  // the highest end of any allocation made in the block
   std::map<VkDeviceSize, VkDeviceSize> freeRanges;  // offset -> size
+  void* reserve = nullptr;  // HostReserve memory the block imported (unmapped after it)
 };
 
 struct Allocation {
@@ -317,6 +320,10 @@ class ContextImpl final : public Context {
   void createDevice();
   void choseMemoryTypes();
   void loadPipelineCache(const std::string& dir);
+  // A new block of a CPU device made of HostReserve's memory (touched while the driver
+  // loaded) instead of fresh memory; false where there is none or the import fails.
+  bool importReserve(MemoryBlock& block, VkDeviceSize request);
+  void freeBlockMemory(MemoryBlock& block);
   uint32_t memoryTypeFor(uint32_t typeBits, bool forStaging) const;
   Allocation allocate(const VkMemoryRequirements& req, uint32_t memoryType);
   Buffer adopt(std::unique_ptr<Buffer::Impl> impl, size_t bytes, const char* debugName);
@@ -432,12 +439,16 @@ void Context::trimDriverLoading() {
   for (const char* v : {"VK_ICD_FILENAMES", "VK_DRIVER_FILES", "VK_ADD_DRIVER_FILES",
                         "VK_LOADER_DRIVERS_SELECT", "VK_LOADER_DRIVERS_DISABLE"})
     if (std::getenv(v)) return;
+  if (cpuOnlyMachine()) setenv("VK_LOADER_DRIVERS_SELECT", "*lvp*,*swiftshader*", 0);
+}
+
+bool Context::cpuOnlyMachine() {
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator("/dev/dri", ec))
-    if (e.path().filename().string().rfind("renderD", 0) == 0) return;
+    if (e.path().filename().string().rfind("renderD", 0) == 0) return false;
   for (const char* node : {"/dev/nvidia0", "/dev/nvidiactl", "/dev/dxg", "/dev/kfd"})
-    if (std::filesystem::exists(node, ec)) return;
-  setenv("VK_LOADER_DRIVERS_SELECT", "*lvp*,*swiftshader*", 0);
+    if (std::filesystem::exists(node, ec)) return false;
+  return true;
 }
 
 std::future<std::unique_ptr<Context>> Context::createAsync(const ContextOptions& options) {
@@ -927,7 +938,7 @@ ContextImpl::~ContextImpl() {
     std::fprintf(stderr, "tessera: warning: %zu GPU buffers outlive their Vulkan context\n",
                  liveBuffers_);
   detachBuffers();  // their destructors then only free their handles
-  for (auto& b : blocks_) vkFreeMemory(device_, b->memory, nullptr);
+  for (auto& b : blocks_) freeBlockMemory(*b);
   if (device_) vkDestroyDevice(device_, nullptr);
   if (messenger_) {
     auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
@@ -950,8 +961,14 @@ Allocation ContextImpl::allocate(const VkMemoryRequirements& req, uint32_t memor
   // ms per MiB on the CI machines, without huge pages several), so a range wholly below a
   // block's high-water mark is taken first, before a block's never-used tail (the 1080p
   // frame's micropolygon rectangles landed in a fresh tail beside the freed point batches).
+  // A large request that finds no used range takes the host reserve, touched while the driver
+  // loaded (importReserve), before a fresh tail.
+  const bool reserve = properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU &&
+                       hostImportAlignment_ != 0 && size > kOwnBlockRequestBytes &&
+                       HostReserve::global().holds(size);
   for (bool reusedOnly : {true, false})
     for (auto& block : blocks_) {
+      if (!reusedOnly && reserve) break;
       if (block->memoryType != memoryType) continue;
       for (auto it = block->freeRanges.begin(); it != block->freeRanges.end(); ++it) {
         const VkDeviceSize start = it->first, end = it->first + it->second;
@@ -970,7 +987,7 @@ Allocation ContextImpl::allocate(const VkMemoryRequirements& req, uint32_t memor
   // stays bounded by the live buffers plus the blocks kept for reuse.
   for (auto it = blocks_.begin(); it != blocks_.end();) {
     if ((*it)->memoryType == memoryType && (*it)->used == 0) {
-      vkFreeMemory(device_, (*it)->memory, nullptr);
+      freeBlockMemory(**it);
       deviceBytes_ -= (*it)->size;
       it = blocks_.erase(it);
     } else {
@@ -994,14 +1011,19 @@ Allocation ContextImpl::allocate(const VkMemoryRequirements& req, uint32_t memor
   auto info = vkStruct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
   info.allocationSize = block->size;
   info.memoryTypeIndex = memoryType;
-  VkResult r = vkAllocateMemory(device_, &info, nullptr, &block->memory);
+  VkResult r = importReserve(*block, size)
+                   ? VK_SUCCESS
+                   : vkAllocateMemory(device_, &info, nullptr, &block->memory);
   if (r != VK_SUCCESS)
     fail(r, "vkAllocateMemory of " + std::to_string(block->size >> 20) + " MiB (" +
                 std::to_string(deviceBytes_ >> 20) + " MiB already allocated)");
   // Only coherent memory is mapped: transfers through the map then need no flushes.
   const VkMemoryPropertyFlags coherentHost =
       VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-  if ((memoryProperties_.memoryTypes[memoryType].propertyFlags & coherentHost) == coherentHost) {
+  if (block->reserve) {
+    block->mapped = static_cast<char*>(block->reserve);  // (host memory: already mapped)
+  } else if ((memoryProperties_.memoryTypes[memoryType].propertyFlags & coherentHost) ==
+             coherentHost) {
     void* p = nullptr;
     r = vkMapMemory(device_, block->memory, 0, VK_WHOLE_SIZE, 0, &p);
     if (r != VK_SUCCESS) {
@@ -1021,6 +1043,43 @@ Allocation ContextImpl::allocate(const VkMemoryRequirements& req, uint32_t memor
   peakDeviceBytes_ = std::max(peakDeviceBytes_, deviceBytes_);
   blocks_.push_back(std::move(block));
   return {blocks_.back().get(), 0, size};
+}
+
+bool ContextImpl::importReserve(MemoryBlock& block, VkDeviceSize request) {
+  // Only for own-size blocks (the reserve is touched for the first batch's), on a CPU device
+  // that imports host memory into the block's memory type.
+  if (properties_.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU || hostImportAlignment_ == 0 ||
+      request <= kOwnBlockRequestBytes || block.size % hostImportAlignment_ != 0)
+    return false;
+  void* host = HostReserve::global().take(block.size);
+  if (!host) return false;
+  auto properties = vkStruct<VkMemoryHostPointerPropertiesEXT>(
+      VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT);
+  auto import = vkStruct<VkImportMemoryHostPointerInfoEXT>(
+      VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT);
+  import.handleType = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+  import.pHostPointer = host;
+  auto alloc = vkStruct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
+  alloc.pNext = &import;
+  alloc.allocationSize = block.size;
+  alloc.memoryTypeIndex = block.memoryType;
+  if (hostImportPointerProperties_(device_, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT,
+                                   host, &properties) != VK_SUCCESS ||
+      !(properties.memoryTypeBits & (1u << block.memoryType)) ||
+      vkAllocateMemory(device_, &alloc, nullptr, &block.memory) != VK_SUCCESS) {
+    HostReserve::release(host, block.size);
+    block.memory = VK_NULL_HANDLE;
+    return false;
+  }
+  block.reserve = host;
+  return true;
+}
+
+void ContextImpl::freeBlockMemory(MemoryBlock& block) {
+  vkFreeMemory(device_, block.memory, nullptr);
+  block.memory = VK_NULL_HANDLE;
+  HostReserve::release(block.reserve, block.size);  // (after the memory that imported it)
+  block.reserve = nullptr;
 }
 
 void ContextImpl::freeAllocation(const Allocation& a) {
@@ -1048,7 +1107,7 @@ void ContextImpl::freeAllocation(const Allocation& a) {
   for (const auto& b : blocks_)
     if (b.get() != block && b->used == 0) keptEmpty += b->size;
   if (keptEmpty + block->size <= kKeptEmptyBytes) return;
-  vkFreeMemory(device_, block->memory, nullptr);
+  freeBlockMemory(*block);
   deviceBytes_ -= block->size;
   blocks_.erase(std::find_if(blocks_.begin(), blocks_.end(),
                              [&](const auto& b) { return b.get() == block; }));
@@ -1060,6 +1119,13 @@ Buffer ContextImpl::createBuffer(size_t bytes, const char* debugName) {
   info.size = std::max<size_t>(bytes, 16);  // Vulkan has no empty buffers
   info.usage = kBufferUsage;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  // On a CPU device a block may be imported host memory (importReserve), and a buffer bound
+  // to imported memory must say so when it is created.
+  auto external = vkStruct<VkExternalMemoryBufferCreateInfo>(
+      VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_BUFFER_CREATE_INFO);
+  external.handleTypes = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+  if (properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU && hostImportAlignment_ != 0)
+    info.pNext = &external;
   auto impl = std::make_unique<Buffer::Impl>();
   impl->context = this;
   impl->bytes = bytes;

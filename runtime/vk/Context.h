@@ -178,6 +178,12 @@ class Context {
   // (VK_LOADER_DRIVERS_SELECT). Variables the user set are left alone. Sets environment
   // variables: call it before other threads start (createAsync does).
   static void trimDriverLoading();
+  // No GPU device node on this machine (/dev/dri/renderD*, /dev/nvidia*, /dev/dxg, /dev/kfd):
+  // the device will be a CPU one (lavapipe).
+  static bool cpuOnlyMachine();
+  // Requests of more than this get a memory block of their own; on a CPU device such a block
+  // is made of HostReserve's memory when the reserve is large enough (HostReserve.h).
+  static constexpr size_t kOwnBlockRequestBytes = size_t(32) << 20;
 
   virtual std::string deviceName() const = 0;
   virtual bool isSoftware() const = 0;  // lavapipe / CPU device

@@ -12,6 +12,7 @@
 
 #include "compiler/spirv/GlslToSpirv.h"
 #include "runtime/vk/Context.h"
+#include "runtime/vk/HostReserve.h"
 #include "runtime/vk/HostVector.h"
 #include "runtime/vk/testing/GpuTest.h"
 
@@ -465,6 +466,63 @@ TEST(ContextCreate, AllocationsPreferMemoryUsedBefore) {
   Buffer tail = ctx->createBuffer(50u << 20);
   EXPECT_EQ(ctx->memoryStats().blocks, 2u);
   EXPECT_EQ(ctx->memoryStats().largestReusedFreeBytes, size_t(38u) << 20);
+  EXPECT_EQ(ctx->validationMessages(), 0u);
+}
+
+// The host reserve touches its memory 2 MiB at a time until stopped, and hands it over once.
+TEST(HostReserve, TouchesUntilStoppedAndHandsItsMemoryOverOnce) {
+  HostReserve r;  // its own, not the process's
+  int asked = 0;
+  EXPECT_EQ(r.touch(5u << 20, [&] { return asked++ == 2; }), size_t(4) << 20);  // 2 steps
+  EXPECT_EQ(r.touchedBytes(), size_t(4) << 20);
+  EXPECT_EQ(r.touch(5u << 20, [] { return false; }), size_t(6) << 20);  // rounded to 2 MiB
+  EXPECT_EQ(r.take(8u << 20), nullptr) << "larger than the reserve";
+  void* p = r.take(4u << 20);
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(p) % (2u << 20), 0u);
+  std::vector<unsigned char> resident((4u << 20) / 4096);
+  ASSERT_EQ(mincore(p, 4u << 20, resident.data()), 0);
+  for (size_t i = 0; i < resident.size(); ++i) ASSERT_TRUE(resident[i] & 1) << "page " << i;
+  EXPECT_EQ(r.take(1), nullptr) << "handed over once";
+  EXPECT_EQ(r.touch(1u << 20, [] { return false; }), 0u);
+  HostReserve::release(p, 4u << 20);
+}
+
+// On a CPU device the first block of its own (a request over kOwnBlockRequestBytes) is made
+// of the process's host reserve: its pages are resident before anything writes the buffer,
+// and it works as device memory.
+TEST(ContextCreate, ACpuDeviceMakesItsFirstLargeBlockOfTheHostReserve) {
+  TempDir dir;
+  ContextOptions options;
+  options.validation = true;
+  options.pipelineCacheDir = dir.path;
+  auto ctx = Context::create(options);
+  if (!ctx->isSoftware()) GTEST_SKIP() << "device memory is not process memory here";
+  HostReserve& reserve = HostReserve::global();
+  reserve.discard();
+  const size_t bytes = size_t(40) << 20;
+  static_assert(size_t(40) << 20 > Context::kOwnBlockRequestBytes);
+  ASSERT_EQ(reserve.touch(bytes, [] { return false; }), bytes);
+  Buffer small = ctx->createBuffer(1u << 20);  // a standard block: not the reserve
+  EXPECT_EQ(reserve.touchedBytes(), bytes);
+  // (It would fit the standard block's fresh tail: the touched reserve goes first.)
+  Buffer big = ctx->createBuffer(bytes);
+  EXPECT_EQ(reserve.touchedBytes(), 0u) << "taken";
+  EXPECT_EQ(ctx->memoryStats().blocks, 2u);
+  auto* p = static_cast<unsigned char*>(ctx->map(big));
+  ASSERT_NE(p, nullptr);
+  std::vector<unsigned char> resident(bytes / 4096);
+  ASSERT_EQ(mincore(p, bytes, resident.data()), 0);
+  size_t pages = 0;
+  for (unsigned char r : resident) pages += r & 1;
+  EXPECT_EQ(pages, resident.size());
+  auto cmd = ctx->begin();
+  cmd->fill(big, 0, bytes, 0x01020304u);
+  ctx->submit(*cmd);
+  std::vector<uint32_t> back(bytes / 4);
+  ctx->download(big, back.data(), bytes);
+  for (size_t i = 0; i < back.size(); i += 4099) ASSERT_EQ(back[i], 0x01020304u) << i;
+  EXPECT_EQ(back.back(), 0x01020304u);
   EXPECT_EQ(ctx->validationMessages(), 0u);
 }
 
