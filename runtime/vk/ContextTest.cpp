@@ -484,8 +484,11 @@ TEST(HostReserve, TouchesUntilStoppedAndHandsItsMemoryOverOnce) {
   ASSERT_EQ(mincore(p, 4u << 20, resident.data()), 0);
   for (size_t i = 0; i < resident.size(); ++i) ASSERT_TRUE(resident[i] & 1) << "page " << i;
   EXPECT_EQ(r.take(1), nullptr) << "handed over once";
-  EXPECT_EQ(r.touch(1u << 20, [] { return false; }), 0u);
+  EXPECT_FALSE(r.holds(1));
+  EXPECT_EQ(r.touchedBytes(), 0u);
   HostReserve::release(p, 4u << 20);
+  EXPECT_EQ(r.touch(1u << 20, [] { return false; }), size_t(2) << 20) << "a new reserve";
+  EXPECT_TRUE(r.holds(2u << 20));
 }
 
 // On a CPU device the first block of its own (a request over kOwnBlockRequestBytes) is made

@@ -3,7 +3,6 @@
 #include <sys/mman.h>
 
 #include <cstdint>
-#include <cstring>
 
 #include "runtime/vk/HostVector.h"
 
@@ -21,38 +20,43 @@ HostReserve& HostReserve::global() {
 }
 
 size_t HostReserve::touch(size_t bytes, const std::function<bool()>& stop) {
-  std::lock_guard lock(mutex_);
-  if (taken_) return 0;
-  if (!base_) {
-    const size_t size = roundUp(bytes);
-    // Mapped with a huge page of slack, so the reserve starts on a huge-page boundary.
-    void* p =
-        ::mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED) return 0;
-    char* start =
-        reinterpret_cast<char*>((reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1));
-    char* end = start + size;
-    char* mapEnd = static_cast<char*>(p) + size + kHuge;
-    if (start > p) ::munmap(p, size_t(start - static_cast<char*>(p)));
-    if (mapEnd > end) ::munmap(end, size_t(mapEnd - end));
-    adviseHugePages(start, size);
-    base_ = start;
-    size_ = size;
+  {
+    std::lock_guard lock(mutex_);
+    if (!base_) {
+      const size_t size = roundUp(bytes);
+      // Mapped with a huge page of slack, so the reserve starts on a huge-page boundary.
+      void* p =
+          ::mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (p == MAP_FAILED) return 0;
+      char* start =
+          reinterpret_cast<char*>((reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1));
+      char* end = start + size;
+      char* mapEnd = static_cast<char*>(p) + size + kHuge;
+      if (start > p) ::munmap(p, size_t(start - static_cast<char*>(p)));
+      if (mapEnd > end) ::munmap(end, size_t(mapEnd - end));
+      adviseHugePages(start, size);
+      base_ = start;
+      size_ = size;
+    }
   }
-  while (touched_ < size_ && !stop()) {
+  // A step at a time under the lock, so that take() waits for one step at most.
+  for (;;) {
+    if (stop()) break;
+    std::lock_guard lock(mutex_);
+    if (!base_ || touched_ >= size_) break;  // taken meanwhile, or all touched
     // A write per 4 KiB page faults it in (the whole huge page where the kernel backs it so).
     volatile char* page = base_ + touched_;
     for (size_t off = 0; off < kHuge; off += 4096) page[off] = 0;
     touched_ += kHuge;
   }
+  std::lock_guard lock(mutex_);
   return touched_;
 }
 
 void* HostReserve::take(size_t bytes) {
   std::lock_guard lock(mutex_);
   bytes = roundUp(bytes);
-  if (!base_ || taken_ || bytes > size_) return nullptr;
-  taken_ = true;
+  if (!base_ || bytes > size_) return nullptr;
   if (bytes < size_) ::munmap(base_ + bytes, size_ - bytes);
   void* p = base_;
   base_ = nullptr;
@@ -66,7 +70,7 @@ void HostReserve::release(void* p, size_t bytes) {
 
 bool HostReserve::holds(size_t bytes) const {
   std::lock_guard lock(mutex_);
-  return base_ && !taken_ && roundUp(bytes) <= size_;
+  return base_ && roundUp(bytes) <= size_;
 }
 
 size_t HostReserve::touchedBytes() const {

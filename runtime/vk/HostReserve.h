@@ -24,14 +24,15 @@ class HostReserve {
   HostReserve& operator=(const HostReserve&) = delete;
   ~HostReserve() { discard(); }
 
-  // Maps `bytes` (rounded up to 2 MiB, huge pages advised) on the first call, then touches it
-  // 2 MiB at a time, from the start, until all of it is touched or `stop()` returns true
-  // (asked before each step). Returns the bytes touched so far. Nothing once taken.
+  // Maps `bytes` (rounded up to 2 MiB, huge pages advised) where there is no reserve, then
+  // touches it 2 MiB at a time, from the start, until all of it is touched, it is taken, or
+  // `stop()` returns true (asked before each step). Returns the bytes touched so far.
   size_t touch(size_t bytes, const std::function<bool()>& stop);
 
   // Hands the reserve's first `bytes` (rounded up to 2 MiB) to the caller, who then owns that
-  // mapping (unmap with release(p, bytes)); the rest of the reserve is unmapped. nullptr when
-  // there is no reserve, it was taken, or it is smaller than `bytes`.
+  // mapping (unmap with release(p, bytes)); the rest of the reserve is unmapped, and there is
+  // no reserve until the next touch(). nullptr when there is none or it is smaller than
+  // `bytes`.
   void* take(size_t bytes);
   // Unmaps memory handed out by take().
   static void release(void* p, size_t bytes);
@@ -39,14 +40,13 @@ class HostReserve {
   size_t touchedBytes() const;
   // Whether take(bytes) would hand memory over now.
   bool holds(size_t bytes) const;
-  // Unmaps a reserve nobody took (a GPU device, or a frame that never needed it).
+  // Unmaps the reserve nobody took (a GPU device, or a first batch smaller than a block).
   void discard();
 
  private:
   mutable std::mutex mutex_;
   char* base_ = nullptr;
   size_t size_ = 0, touched_ = 0;
-  bool taken_ = false;
 };
 
 }  // namespace tessera::vk
