@@ -564,6 +564,13 @@ INSTANTIATE_TEST_SUITE_P(Filters, FilterProfile,
 // set-up pass used to read them.
 TEST_F(GpuTest, HiderLeavesThePerVertexShadingRowsOfConstantOpaqueGridsUntouched) {
   if (!ctx().isSoftware()) GTEST_SKIP() << "residency of device memory: lavapipe only";
+  // A context of its own: the shared one's blocks may hold pages earlier tests of this process
+  // touched (ctest runs each test alone; a run of the whole binary does not).
+  vk::ContextOptions co;
+  co.validation = true;
+  co.pipelineCacheDir = vk::testing::testCacheDirectory();
+  std::unique_ptr<vk::Context> own = vk::Context::create(co);
+  vk::Context& cx = *own;
   HiderOptions o = baseOptions(64, 64);
   // 2048 grids, all the same 16 x 16 vertices over [8, 56) x [8, 56): verts1 is 8 MiB, whole
   // huge pages of it shared with no other buffer.
@@ -588,21 +595,21 @@ TEST_F(GpuTest, HiderLeavesThePerVertexShadingRowsOfConstantOpaqueGridsUntouched
   d.surfaceParams = d.displacementParams = d.atmosphereParams = TSL_NONE;
   d.flags = g.flags;
   std::vector<abi::TslGrid> descs(n, d);  // every record points at the same point block
-  vk::Buffer gridBuf = ctx().createBuffer(descs.size() * sizeof(abi::TslGrid), "test.grids");
-  vk::Buffer pointBuf = ctx().createBuffer(points.size() * 4, "test.points");
-  ctx().upload(gridBuf, descs.data(), descs.size() * sizeof(abi::TslGrid));
-  ctx().upload(pointBuf, points.data(), points.size() * 4);
-  auto hider = Hider::create(ctx(), o);
+  vk::Buffer gridBuf = cx.createBuffer(descs.size() * sizeof(abi::TslGrid), "test.grids");
+  vk::Buffer pointBuf = cx.createBuffer(points.size() * 4, "test.points");
+  cx.upload(gridBuf, descs.data(), descs.size() * sizeof(abi::TslGrid));
+  cx.upload(pointBuf, points.data(), points.size() * 4);
+  auto hider = Hider::create(cx, o);
   hider->expectGrids(n);
   {
-    auto cmd = ctx().begin();
+    auto cmd = cx.begin();
     ShadedBatch batch;
     batch.grids = &gridBuf;
     batch.points = &pointBuf;
     batch.firstGrid = 0;
     batch.numGrids = n;
     hider->hide(*cmd, batch);
-    ctx().submit(*cmd);
+    cx.submit(*cmd);
   }
   Image im = hider->resolve();
   EXPECT_NEAR(alphaSum(im), 48.0 * 48.0, 1e-3);
@@ -613,7 +620,7 @@ TEST_F(GpuTest, HiderLeavesThePerVertexShadingRowsOfConstantOpaqueGridsUntouched
   // share a huge page with a neighbour).
   auto resident = [&](const vk::Buffer& b, size_t* pages) {
     const uintptr_t huge = uintptr_t(2) << 20;
-    auto* base = static_cast<char*>(ctx().map(b));
+    auto* base = static_cast<char*>(cx.map(b));
     EXPECT_NE(base, nullptr);
     uintptr_t lo = (reinterpret_cast<uintptr_t>(base) + 2 * huge - 1) & ~(huge - 1);
     uintptr_t hi = (reinterpret_cast<uintptr_t>(base) + b.size() - huge) & ~(huge - 1);
