@@ -63,10 +63,10 @@ layout(push_constant) uniform Push {
   // QUANTIZE: RiQuantize "rgba" (one, min, max, dither amplitude), the displays' dither seed.
   float qOne, qMin, qMax, qDither;
   uint qSeed;
-  // The first halfGroups workgroups filter blocks [0, splitBlock), the others the blocks from
-  // splitBlock on: where the band's estimated cost halves (Hider.cpp filterSplit), for
-  // llvmpipe's threads each take a fixed half of the workgroups.
-  uint splitBlock, halfGroups;
+  // The first half of the workgroups filters blocks [0, splitBlock), the second half the
+  // blocks from splitBlock on: where the band's estimated cost halves (Hider.cpp
+  // filterSplit), for llvmpipe's threads each take a fixed half of the workgroups.
+  uint splitBlock;
 } pc;
 
 // The displays' quantization (runtime/output/Display.cpp ditherNoise and prepare), bit for bit:
@@ -148,13 +148,13 @@ float filterWeight(float x, float y) {
 const uint BX = BLOCK_X, BY = BLOCK_Y, BN = BLOCK_X * BLOCK_Y;
 
 void main() {
-  uint blocksX = (pc.outW + BX - 1u) / BX;
+  uint blocksX = (pc.outW + BX - 1u) / BX, blocks = blocksX * ((pc.outRows + BY - 1u) / BY);
+  // Workgroups in each half: as many as the larger side needs (the host dispatches twice that).
+  uint firstGroups = max((pc.splitBlock + 63u) / 64u, (blocks - pc.splitBlock + 63u) / 64u);
   uint group = hideGroupIndex(), lane = gl_LocalInvocationID.x;
-  uint gid = group < pc.halfGroups ? group * 64u + lane
-                                   : pc.splitBlock + (group - pc.halfGroups) * 64u + lane;
-  if (group < pc.halfGroups ? gid >= pc.splitBlock
-                            : gid >= blocksX * ((pc.outRows + BY - 1u) / BY))
-    return;
+  bool first = group < firstGroups;
+  uint gid = first ? group * 64u + lane : pc.splitBlock + (group - firstGroups) * 64u + lane;
+  if (gid >= (first ? pc.splitBlock : blocks)) return;
   uint ox0 = (gid % blocksX) * BX, oy0 = pc.outRow0 + (gid / blocksX) * BY;
   // Region column/row of the block's first pixel: the region starts mx/my pixels before the
   // crop window. Samples held: region rows [sampleRow0, sampleRow1).

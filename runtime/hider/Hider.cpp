@@ -66,7 +66,7 @@ struct FilterPush {
   uint32_t jitter;
   float qOne, qMin, qMax, qDither;  // HiderOptions::quantizeBytes (filter.comp QUANTIZE)
   uint32_t qSeed;
-  uint32_t splitBlock, halfGroups;  // Hider.cpp filterSplit
+  uint32_t splitBlock;  // filterSplit
 };
 
 constexpr size_t kStatsBytes = 32;
@@ -267,6 +267,8 @@ class HiderImpl final : public Hider {
         dilateTiles(occupied, uint32_t(tilesX), uint32_t(tilesY),
                     ceilDiv(kFilterBlockX - 1 + 2 * uint32_t(mx_), kTile),
                     ceilDiv(kFilterBlockY - 1 + 2 * uint32_t(my_), kTile));
+    const std::vector<uint32_t> touchedBlocks =
+        touchedBlocksPerTileRow(touched, uint32_t(tilesX), uint32_t(tilesY), uint32_t(image.width));
     // Opaque micropolygons by shading interpolation: the smooth ones need the raster's colour
     // stores and contest passes; colours of "constant" ones are fetched by name.
     const uint32_t smoothOpaque = counters[5];
@@ -524,8 +526,8 @@ class HiderImpl final : public Hider {
         cmd->barrier();
       }
       cmd->beginPass("filter");
-      const FilterSplit fs =
-          filterSplit(touched, uint32_t(tilesX), b.out0, b.out1 - b.out0, uint32_t(image.width));
+      const HiderStats::DispatchSplit fs =
+          filterSplit(touchedBlocks, b.out0, b.out1 - b.out0, uint32_t(image.width));
       FilterPush fp{regionX0_,
                     regionY0_,
                     rw,
@@ -546,11 +548,12 @@ class HiderImpl final : public Hider {
                     q.max,
                     q.dither,
                     q.ditherSeed,
-                    fs.splitBlock,
-                    fs.halfGroups};
+                    fs.split};
       vk::BufferRange fb[] = {sampleColor, sampleKeys, outColor, outDepth, tileFlags, mpColour};
-      dispatch2D(*cmd, filter, fb, &fp, sizeof(fp), 2 * uint64_t(fs.halfGroups));
-      stats_.filterSplits.push_back({fs.blocks, fs.splitBlock, fs.before, fs.after});
+      // Twice the larger side's workgroups (filter.comp derives the same half).
+      const uint64_t half = std::max(ceilDiv(fs.split, 64u), ceilDiv(fs.items - fs.split, 64u));
+      dispatch2D(*cmd, filter, fb, &fp, sizeof(fp), 2 * half);
+      stats_.filterSplits.push_back(fs);
       cmd->endPass();
       cmd->barrier();
       if (opt_.progress) {  // one submission per band, so progress follows the GPU
@@ -572,7 +575,7 @@ class HiderImpl final : public Hider {
       ctx_.download(bandInfo, info.data(), info.size() * 4);
       for (uint32_t b = 0; b < numBands; ++b) {
         const uint32_t* w = &info[size_t(b) * 8];
-        stats_.rasterSplits.push_back({w[0], w[1], w[2], w[3], w[7]});
+        stats_.rasterSplits.push_back({w[0], w[1], w[2], w[3], w[7]});  // (band_args.comp)
       }
     }
     return finish(image);
@@ -672,39 +675,47 @@ class HiderImpl final : public Hider {
   // gives each of its threads a fixed contiguous share of a dispatch's workgroups (see
   // band_args.comp, the raster's split); a band's top half can hold all of an object and its
   // bottom half none. A block whose footprint reaches a touched tile filters its 12 x 12 strata
-  // (cost 32); any other returns after its tile test (cost 1).
-  struct FilterSplit {
-    uint32_t blocks = 0, splitBlock = 0, halfGroups = 0;
-    uint64_t before = 0, after = 0;
-  };
-  FilterSplit filterSplit(const std::vector<uint8_t>& touched, uint32_t tilesX, uint32_t out0,
-                          uint32_t outRows, uint32_t outW) const {
+  // (cost 32); any other returns after its tile test (cost 1). `touchedBlocks[ty]`: the blocks
+  // of a row of blocks in tile row ty that reach a touched tile (touchedBlocksPerTileRow).
+  HiderStats::DispatchSplit filterSplit(const std::vector<uint32_t>& touchedBlocks, uint32_t out0,
+                                        uint32_t outRows, uint32_t outW) const {
     const uint32_t blocksX = ceilDiv(outW, kFilterBlockX),
                    blockRows = ceilDiv(outRows, kFilterBlockY);
-    std::vector<uint64_t> rowCost(blockRows, 0);
+    auto rowCost = [&](uint32_t r) {
+      // Region row of the block row's first pixel (the region starts my_ rows above the crop).
+      const uint64_t t = touchedBlocks[(out0 + r * kFilterBlockY + uint32_t(my_)) / kTile];
+      return 32 * t + (blocksX - t);
+    };
+    HiderStats::DispatchSplit f;
+    f.items = blocksX * blockRows;
     uint64_t total = 0;
     for (uint32_t r = 0; r < blockRows; ++r) {
-      // Region row of the block row's first pixel (the region starts my_ rows above the crop).
-      const uint32_t ty = (out0 + r * kFilterBlockY + uint32_t(my_)) / kTile;
-      const uint8_t* tiles = &touched[size_t(ty) * tilesX];
-      uint64_t c = 0;
-      for (uint32_t bx = 0; bx < blocksX; ++bx)
-        c += tiles[(bx * kFilterBlockX + uint32_t(mx_)) / kTile] ? 32 : 1;
-      rowCost[r] = c;
-      total += c;
+      total += rowCost(r);
+      f.largest = std::max(f.largest, rowCost(r));
     }
-    FilterSplit f;
-    f.blocks = blocksX * blockRows;
     uint32_t split = 0;
     uint64_t before = 0;
-    while (split < blockRows && 2 * before < total) before += rowCost[split++];
-    if (split > 0 && total - 2 * (before - rowCost[split - 1]) < 2 * before - total)
-      before -= rowCost[--split];
-    f.splitBlock = split * blocksX;
+    while (split < blockRows && 2 * before < total) before += rowCost(split++);
+    if (split > 0 && total - 2 * (before - rowCost(split - 1)) < 2 * before - total)
+      before -= rowCost(--split);
+    f.split = split * blocksX;
     f.before = before;
     f.after = total - before;
-    f.halfGroups = std::max(ceilDiv(f.splitBlock, 64u), ceilDiv(f.blocks - f.splitBlock, 64u));
     return f;
+  }
+  // Per tile row: how many blocks of one row of output blocks lie in touched tiles (the column
+  // of a block's first pixel decides, as filter.comp's tile test starts there), for
+  // filterSplit; computed once per frame from the tiles, not per band from the blocks.
+  std::vector<uint32_t> touchedBlocksPerTileRow(const std::vector<uint8_t>& touched,
+                                                uint32_t tilesX, uint32_t tilesY,
+                                                uint32_t outW) const {
+    std::vector<uint32_t> blocksInColumn(tilesX, 0), out(tilesY, 0);
+    for (uint32_t bx = 0; bx < ceilDiv(outW, kFilterBlockX); ++bx)
+      ++blocksInColumn[(bx * kFilterBlockX + uint32_t(mx_)) / kTile];
+    for (uint32_t ty = 0; ty < tilesY; ++ty)
+      for (uint32_t tx = 0; tx < tilesX; ++tx)
+        if (touched[size_t(ty) * tilesX + tx]) out[ty] += blocksInColumn[tx];
+    return out;
   }
 
   // The pixels of region rows [row0, row1) in touched tiles, as ranges of pixel indices within

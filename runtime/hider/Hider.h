@@ -150,21 +150,17 @@ struct HiderStats {
   uint64_t sampleHits = 0;            // (sample, micropolygon) pairs found covering
   uint64_t grids = 0;
   int bands = 0;  // bucket-row bands of the last resolve()
-  // Per band of the last resolve() whose raster ran on a list of grids: the estimated raster
-  // cost of the list before and after the point where it was split between the two halves of
-  // the dispatch (kernels/hide/band_args.comp), and the largest single entry's cost.
-  struct RasterSplit {
-    uint32_t entries = 0, split = 0;
+  // How a dispatch's work was split between its two halves (llvmpipe gives each of its two
+  // threads one half): `items` in order, the first `split` of them in the first half, their
+  // estimated cost before and after the split, and the largest single item's cost.
+  struct DispatchSplit {
+    uint32_t items = 0, split = 0;
     uint64_t before = 0, after = 0, largest = 0;
   };
-  std::vector<RasterSplit> rasterSplits;
-  // Per band: the filter's output blocks, where they were split between the dispatch's halves
-  // and the estimated cost before and after (Hider.cpp filterSplit).
-  struct FilterSplit {
-    uint32_t blocks = 0, split = 0;
-    uint64_t before = 0, after = 0;
-  };
-  std::vector<FilterSplit> filterSplits;
+  // Per band of the last resolve(): the raster's list of grids, where its raster ran on one
+  // (kernels/hide/band_args.comp; items are grids), and the filter's output blocks (Hider.cpp
+  // filterSplit; items are blocks, split at a row of them, largest is a row's cost).
+  std::vector<DispatchSplit> rasterSplits, filterSplits;
 };
 
 class Hider {

@@ -929,13 +929,13 @@ TEST_F(GpuTest, HiderSplitsEachBandsRasterWhereItsCostHalves) {
   ASSERT_EQ(many.rasterSplits.size(), size_t(many.bands));
   int offMiddle = 0;
   for (size_t i = 0; i < many.rasterSplits.size(); ++i) {
-    const HiderStats::RasterSplit& r = many.rasterSplits[i];
+    const HiderStats::DispatchSplit& r = many.rasterSplits[i];
     SCOPED_TRACE("band " + std::to_string(i));
-    ASSERT_LE(r.split, r.entries);
-    if (r.entries == 0) continue;
+    ASSERT_LE(r.split, r.items);
+    if (r.items == 0) continue;
     EXPECT_GE(r.largest, 1u);
     EXPECT_LE(r.before > r.after ? r.before - r.after : r.after - r.before, r.largest);
-    if (2 * r.split != r.entries && 2 * r.split != r.entries + 1 && 2 * r.split + 1 != r.entries)
+    if (2 * r.split != r.items && 2 * r.split != r.items + 1 && 2 * r.split + 1 != r.items)
       ++offMiddle;
   }
   EXPECT_GT(offMiddle, 0) << "every split at the list's middle: the costs were not used";
@@ -954,13 +954,21 @@ TEST_F(GpuTest, HiderSplitsTheFilterWhereItsCostHalves) {
   HiderStats stats;
   Image im = hideGrids(ctx(), o, grids, 1, &stats);
   ASSERT_EQ(stats.filterSplits.size(), 1u);
-  const HiderStats::FilterSplit& f = stats.filterSplits[0];
+  const HiderStats::DispatchSplit& f = stats.filterSplits[0];
   const uint32_t blocksX = 96 / 2;
-  EXPECT_EQ(f.blocks, blocksX * (96 / 2));
+  EXPECT_EQ(f.items, blocksX * (96 / 2));
   EXPECT_EQ(f.split % blocksX, 0u);  // at a row of blocks
-  EXPECT_LT(f.split, f.blocks / 3) << "the disc lies in the top quarter";
+  EXPECT_LT(f.split, f.items / 3) << "the disc lies in the top quarter";
   EXPECT_GT(f.split, 0u);
-  EXPECT_LE(f.before > f.after ? f.before - f.after : f.after - f.before, uint64_t(32) * blocksX);
+  // A row of blocks costs blocksX (all empty) to 32 blocksX (all reaching the disc's tiles).
+  EXPECT_GT(f.largest, uint64_t(blocksX));
+  EXPECT_LE(f.largest, uint64_t(32) * blocksX);
+  EXPECT_LE(f.before > f.after ? f.before - f.after : f.after - f.before, f.largest);
+  // Every block costs 1 or 32, and the disc's blocks (its area over 4 pixels a block, at least)
+  // cost 32.
+  const uint64_t total = f.before + f.after;
+  EXPECT_EQ((total - f.items) % 31, 0u);
+  EXPECT_GE((total - f.items) / 31, uint64_t(kPi * R * R / 4));
   EXPECT_NEAR(alphaSum(im), polygonArea(R, 16 * 15), 0.005 * kPi * R * R);
   EXPECT_FLOAT_EQ(alphaAt(im, 30, 15), 1.0f);
   EXPECT_FLOAT_EQ(alphaAt(im, 90, 90), 0.0f);
