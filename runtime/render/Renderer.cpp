@@ -635,12 +635,19 @@ void Renderer::renderWorld(const state::World& world) {
   // 20-30 ms after the split) touches the host memory the first batch's points will live in
   // (vk::HostReserve): lavapipe imports it for the batch's block, whose first touch otherwise
   // made the first batch's dice pass 30-45 ms instead of 6-8.
+  // A grid's block of point rows in a batch (the batch loop below fills batches by it).
+  auto pointFloats = [&](const GridRec& g) {
+    return size_t(prims[g.desc.primitive].numRows) * TSL_MAX_GRID_POINTS;
+  };
   if (frames_ == 0 && vk::Context::cpuOnlyMachine() &&
       context_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+    // The first batch as the loop will fill it (grids of groups that fail to link, known only
+    // later, count here; a batch's block that comes out larger than the reserve is allocated
+    // as before, and the reserve unmapped).
     size_t firstBatch = 0;
-    for (const GridRec& g : grids) {
-      const size_t need = size_t(prims[g.desc.primitive].numRows) * TSL_MAX_GRID_POINTS * 4;
-      if (firstBatch + need > options_.maxBatchPointBytes) break;
+    for (size_t i = 0; i < grids.size() && i < options_.maxBatchGrids; ++i) {
+      const size_t need = pointFloats(grids[i]) * 4;
+      if (i > 0 && firstBatch + need > options_.maxBatchPointBytes) break;
       firstBatch += need;
     }
     if (firstBatch > vk::Context::kOwnBlockRequestBytes)
@@ -810,7 +817,7 @@ void Renderer::renderWorld(const state::World& world) {
         ++nextGrid;
         continue;
       }
-      size_t need = size_t(p.numRows) * TSL_MAX_GRID_POINTS;
+      size_t need = pointFloats(g);
       if (!batchGrids.empty() && (floats + need) * 4 > maxPointBytes) break;
       abi::TslGrid t{};
       t.nu = g.desc.nu;

@@ -323,6 +323,12 @@ class ContextImpl final : public Context {
   // A new block of a CPU device made of HostReserve's memory (touched while the driver
   // loaded) instead of fresh memory; false where there is none or the import fails.
   bool importReserve(MemoryBlock& block, VkDeviceSize request);
+  // Own-size blocks (the reserve is touched for the first batch's) of a CPU device that
+  // imports host memory.
+  bool reserveApplies(VkDeviceSize request) const {
+    return properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU && hostImportAlignment_ != 0 &&
+           request > kOwnBlockRequestBytes;
+  }
   void freeBlockMemory(MemoryBlock& block);
   uint32_t memoryTypeFor(uint32_t typeBits, bool forStaging) const;
   Allocation allocate(const VkMemoryRequirements& req, uint32_t memoryType);
@@ -963,9 +969,7 @@ Allocation ContextImpl::allocate(const VkMemoryRequirements& req, uint32_t memor
   // frame's micropolygon rectangles landed in a fresh tail beside the freed point batches).
   // A large request that finds no used range takes the host reserve, touched while the driver
   // loaded (importReserve), before a fresh tail.
-  const bool reserve = properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU &&
-                       hostImportAlignment_ != 0 && size > kOwnBlockRequestBytes &&
-                       HostReserve::global().holds(size);
+  const bool reserve = reserveApplies(size) && HostReserve::global().holds(size);
   for (bool reusedOnly : {true, false})
     for (auto& block : blocks_) {
       if (!reusedOnly && reserve) break;
@@ -1046,11 +1050,7 @@ Allocation ContextImpl::allocate(const VkMemoryRequirements& req, uint32_t memor
 }
 
 bool ContextImpl::importReserve(MemoryBlock& block, VkDeviceSize request) {
-  // Only for own-size blocks (the reserve is touched for the first batch's), on a CPU device
-  // that imports host memory into the block's memory type.
-  if (properties_.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU || hostImportAlignment_ == 0 ||
-      request <= kOwnBlockRequestBytes || block.size % hostImportAlignment_ != 0)
-    return false;
+  if (!reserveApplies(request) || block.size % hostImportAlignment_ != 0) return false;
   void* host = HostReserve::global().take(block.size);
   if (!host) return false;
   auto properties = vkStruct<VkMemoryHostPointerPropertiesEXT>(
