@@ -409,6 +409,14 @@ class TempDir {
   std::string path;
 };
 
+// Options of a context of its own: validation on, its pipeline cache in `dir`.
+ContextOptions validatedOptions(const TempDir& dir) {
+  ContextOptions options;
+  options.validation = true;
+  options.pipelineCacheDir = dir.path;
+  return options;
+}
+
 TEST(ContextCreate, UnknownDeviceIsAClearError) {
   ContextOptions options;
   options.device = "no-such-gpu-xyz";
@@ -428,9 +436,7 @@ TEST(ContextCreate, UnknownDeviceIsAClearError) {
 
 TEST(ContextCreate, SelectByIndexAndName) {
   TempDir dir;
-  ContextOptions options;
-  options.validation = true;
-  options.pipelineCacheDir = dir.path;
+  ContextOptions options = validatedOptions(dir);
   options.device = "0";
   auto first = Context::create(options);
   std::string name = first->deviceName();
@@ -448,9 +454,7 @@ TEST(ContextCreate, SelectByIndexAndName) {
 // the shared one's blocks depend on the tests before.)
 TEST(ContextCreate, AllocationsPreferMemoryUsedBefore) {
   TempDir dir;
-  ContextOptions options;
-  options.validation = true;
-  options.pipelineCacheDir = dir.path;
+  ContextOptions options = validatedOptions(dir);
   auto ctx = Context::create(options);
   Buffer small = ctx->createBuffer(1u << 20);     // a standard block (64 MiB), its tail unused
   { Buffer big = ctx->createBuffer(70u << 20); }  // a block of its own, then empty (kept)
@@ -496,9 +500,7 @@ TEST(HostReserve, TouchesUntilStoppedAndHandsItsMemoryOverOnce) {
 // and it works as device memory.
 TEST(ContextCreate, ACpuDeviceMakesItsFirstLargeBlockOfTheHostReserve) {
   TempDir dir;
-  ContextOptions options;
-  options.validation = true;
-  options.pipelineCacheDir = dir.path;
+  ContextOptions options = validatedOptions(dir);
   auto ctx = Context::create(options);
   if (!ctx->isSoftware()) GTEST_SKIP() << "device memory is not process memory here";
   HostReserve& reserve = HostReserve::global();
@@ -531,9 +533,7 @@ TEST(ContextCreate, ACpuDeviceMakesItsFirstLargeBlockOfTheHostReserve) {
 
 TEST(ContextCreate, PipelineCacheFileIsWrittenAndReused) {
   TempDir dir;
-  ContextOptions options;
-  options.validation = true;
-  options.pipelineCacheDir = dir.path;
+  ContextOptions options = validatedOptions(dir);
   auto compiled = spirv::compileCompute(kSaxpy, {.useCache = false});
   ASSERT_TRUE(compiled.ok) << compiled.log;
   PipelineDesc desc{"saxpy", compiled.spirv, 2, 8, {}};
@@ -723,9 +723,7 @@ void main() { o[0] = texelFetch(t, 0); }
 
 TEST(ContextPaths, StagingAndDescriptorPools) {
   TempDir dir;
-  ContextOptions options;
-  options.validation = true;
-  options.pipelineCacheDir = dir.path;
+  ContextOptions options = validatedOptions(dir);
   options.forceStaging = true;
   options.disablePushDescriptors = true;
   auto ctx = Context::create(options);
@@ -801,9 +799,7 @@ TEST(ContextValidation, MissingBarrierIsCountedBySyncValidation) {
 
 TEST(ContextErrors, BufferLargerThanTheDeviceIsAClearError) {
   TempDir dir;
-  ContextOptions options;
-  options.validation = true;
-  options.pipelineCacheDir = dir.path;
+  ContextOptions options = validatedOptions(dir);
   auto ctx = Context::create(options);
   try {
     Buffer huge = ctx->createBuffer(size_t(1) << 50, "huge");
@@ -950,9 +946,7 @@ namespace {
 // A shader that never ends must give an Error, not hang the renderer.
 TEST(ContextErrors, EndlessShaderTimesOutWithAClearError) {
   TempDir dir;
-  ContextOptions options;
-  options.validation = true;
-  options.pipelineCacheDir = dir.path;
+  ContextOptions options = validatedOptions(dir);
   options.gpuTimeoutSeconds = 1;
   auto ctx = Context::create(options);
   // lavapipe ends any loop after 65535 iterations, so "endless" here is 65535 workgroups of
