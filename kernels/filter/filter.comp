@@ -14,7 +14,8 @@
 // the frame's display would store it, RGBA 8-bit quantized with its dither, see
 // quantizeRgba8; 1 where empty pixels quantize to 0 whatever the noise, so skipped blocks
 // leave the zeros the output starts as, 2 where they must be written: a compile-time choice,
-// because lavapipe runs the lane loops of stores under a branch that no lane takes).
+// because lavapipe runs the lane loops of stores under a branch that no lane takes),
+// FILTER_REGIONS (the footprint's regions, runtime/hider/FilterRegions.h: accumulateRegion).
 #ifndef QUANTIZE
 #define QUANTIZE 0
 #endif
@@ -139,13 +140,71 @@ float filterWeight(float x, float y) {
 }
 
 // One invocation filters a block of 2 x 2 output pixels: each sample of the block's footprint
-// is loaded and placed (jitter hash) once and weighted for the four outputs, instead of once
-// per output pixel (loads were half the pass on lavapipe).
+// is loaded and placed (jitter hash) once and weighted for the outputs whose support holds it,
+// instead of once per output pixel (loads were half the pass on lavapipe).
 #ifndef BLOCK_X
 #define BLOCK_X 2u
 #define BLOCK_Y 2u
 #endif
 const uint BX = BLOCK_X, BY = BLOCK_Y, BN = BLOCK_X * BLOCK_Y;
+
+// The block being filtered (main sets them; accumulateRegion reads them once inlined): its
+// first pixel (region column and row), the last footprint column and row it may read (the
+// region's and the band's sample rows cut the footprint of blocks at their edges), and the
+// weighted sums of its outputs.
+int blockCol0, blockRow0, lastCol, lastRow;
+vec4 sum[BN];
+float wsum[BN];
+
+// Output k's share of a sample at d (from the block's first output centre) of colour c, testing
+// the support along x and y where asked.
+void weigh(uint k, vec2 d, vec4 c, bool testX, bool testY, float hx, float hy) {
+  uint i = k % BX, j = k / BX;
+  bool inside = (!testX || abs(d.x - float(i)) <= hx) && (!testY || abs(d.y - float(j)) <= hy);
+  vec2 dk = d - vec2(i, j);
+  float w = filterWeight(dk.x, dk.y);
+  if (inside) {
+    sum[k] += w * c;
+    wsum[k] += w;
+  }
+}
+
+// The samples of strata columns [tx0, tx1) and rows [ty0, ty1) of the footprint (counted from
+// its first pixel, mx columns and my rows before the block's), weighted for output (i, j) where
+// bit i of maskX and bit j of maskY are set, testing the support along x where bit i of testX
+// is set (y likewise) and taking it as holding the samples elsewhere: FILTER_REGIONS, from the
+// host (runtime/hider/FilterRegions.h), calls this with constants, so each call compiles to
+// a loop that computes only the weights its strata can take.
+void accumulateRegion(int tx0, int tx1, uint maskX, uint testX, int ty0, int ty1, uint maskY,
+                      uint testY) {
+  const float hx = 0.5 * pc.xwidth, hy = 0.5 * pc.ywidth;
+  const bool jitter = pc.jitter != 0u;
+  const int firstCol = blockCol0 - int(pc.mx), firstRow = blockRow0 - int(pc.my);
+  // The footprint's strata cut to the columns and rows held.
+  const int tyEnd = min(ty1, (lastRow - firstRow + 1) * int(YS));
+  const int txEnd = min(tx1, (lastCol - firstCol + 1) * int(XS));
+  for (int ty = ty0; ty < tyEnd; ++ty) {
+    int qy = firstRow + ty / int(YS);
+    uint sy = uint(ty) % YS;
+    for (int tx = tx0; tx < txEnd; ++tx) {
+      int qx = firstCol + tx / int(XS);
+      uint sx = uint(tx) % XS;
+      uint s = sy * XS + sx;
+      uint ph = hidePixelKey(pc.rx0 + qx, pc.ry0 + qy, pc.seed);
+      // Pixel corner relative to the centre of the block's first output pixel.
+      vec2 rel = vec2(float(qx - blockCol0), float(qy - blockRow0)) - 0.5;
+      vec2 d = rel + hideSampleOffset(ph, s, sx, sy, XS, YS, jitter);
+      vec4 c = sampleColourAt(((uint(qy) - pc.sampleRow0) * pc.rw + uint(qx)) * (XS * YS) + s);
+      // Written out per output (a loop over them was left rolled, its masks tested at run
+      // time): each call folds to nothing or to one weight.
+#define OUTPUT(k)                                                                \
+  if (k < BN && (((maskX >> (k % BX)) & (maskY >> (k / BX))) & 1u) != 0u)        \
+    weigh(k, d, c, ((testX >> (k % BX)) & 1u) != 0u, ((testY >> (k / BX)) & 1u) != 0u, hx, hy);
+      OUTPUT(0u) OUTPUT(1u) OUTPUT(2u) OUTPUT(3u) OUTPUT(4u) OUTPUT(5u) OUTPUT(6u) OUTPUT(7u)
+#undef OUTPUT
+    }
+  }
+}
 
 void main() {
   uint blocksX = (pc.outW + BX - 1u) / BX, blocks = blocksX * ((pc.outRows + BY - 1u) / BY);
@@ -160,8 +219,7 @@ void main() {
   // crop window. Samples held: region rows [sampleRow0, sampleRow1).
   int col0 = int(ox0 + pc.mx), row0 = int(oy0 + pc.my);
   uint sampleRow1 = pc.sampleRow0 + pc.outRows + 2u * pc.my;
-  const uint xs = XS, ys = YS, spp = XS * YS;
-  bool jitter = pc.jitter != 0u;
+  const uint spp = XS * YS;
   bool outValid[BN];
   for (uint k = 0u; k < BN; ++k)
     outValid[k] = ox0 + k % BX < pc.outW && oy0 + k / BX < pc.outRow0 + pc.outRows;
@@ -192,58 +250,21 @@ void main() {
 #endif
     return;
   }
-  vec4 sum[BN];
-  float wsum[BN];
   for (uint k = 0u; k < BN; ++k) {
     sum[k] = vec4(0.0);
     wsum[k] = 0.0;
   }
-  if (candidates != 0u) {
-    float hx = 0.5 * pc.xwidth, hy = 0.5 * pc.ywidth;
-    for (int qy = qy0; qy <= qy1; ++qy) {
-      // Strata rows of pixel row qy that reach the support of either output row (the same for
-      // every block: uniform). A sample lies strictly inside its stratum (common.glsl), so a
-      // stratum that starts at the support's far edge is left out (ceil - 1): with the
-      // default gaussian 2 x 2 and 4 x 4 samples, 12 x 12 strata a block instead of 13 x 13.
-      float dy = float(qy - row0);
-      int sy0 = max(0, int(floor((0.5 - dy - hy) * float(ys))));
-      int sy1 = min(int(ys) - 1, int(ceil((float(BY) - 0.5 - dy + hy) * float(ys))) - 1);
-      for (int qx = qx0; qx <= qx1; ++qx) {
-        float dx = float(qx - col0);
-        int sx0 = max(0, int(floor((0.5 - dx - hx) * float(xs))));
-        int sx1 = min(int(xs) - 1, int(ceil((float(BX) - 0.5 - dx + hx) * float(xs))) - 1);
-        uint ph = hidePixelKey(pc.rx0 + qx, pc.ry0 + qy, pc.seed);
-        uint base = ((uint(qy) - pc.sampleRow0) * pc.rw + uint(qx)) * spp;
-        // Pixel corner relative to the centre of the block's first output pixel.
-        vec2 rel = vec2(dx, dy) - 0.5;
-        for (int sy = sy0; sy <= sy1; ++sy)
-          for (int sx = sx0; sx <= sx1; ++sx) {
-            uint s = uint(sy) * xs + uint(sx);
-            vec2 d = rel + hideSampleOffset(ph, s, uint(sx), uint(sy), xs, ys, jitter);
-            bool inX[BX], inY[BY];
-            bool anyX = false, anyY = false;
-            for (uint i = 0u; i < BX; ++i) {
-              inX[i] = abs(d.x - float(i)) <= hx;
-              anyX = anyX || inX[i];
-            }
-            for (uint i = 0u; i < BY; ++i) {
-              inY[i] = abs(d.y - float(i)) <= hy;
-              anyY = anyY || inY[i];
-            }
-            if (!(anyX && anyY)) continue;
-            vec4 c = sampleColourAt(base + s);
-            for (uint k = 0u; k < BN; ++k) {
-              vec2 dk = d - vec2(k % BX, k / BX);
-              if (inX[k % BX] && inY[k / BX]) {
-                float w = filterWeight(dk.x, dk.y);
-                sum[k] += w * c;
-                wsum[k] += w;
-              }
-            }
-          }
-      }
-    }
-  }
+  blockCol0 = col0;
+  blockRow0 = row0;
+  lastCol = qx1;
+  lastRow = qy1;
+#ifndef FILTER_REGIONS
+#error "FILTER_REGIONS: the host defines the footprint's regions (runtime/hider/FilterRegions.h)"
+#endif
+#define R(tx0, tx1, maskX, testX, ty0, ty1, maskY, testY) \
+  accumulateRegion(tx0, tx1, maskX, testX, ty0, ty1, maskY, testY);
+  FILTER_REGIONS
+#undef R
   for (uint k = 0u; k < BN; ++k) {
     if (!outValid[k]) continue;
     uint ox = ox0 + k % BX, oy = oy0 + k / BX;

@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include "compiler/spirv/GlslToSpirv.h"
+#include "runtime/hider/FilterRegions.h"
 #include "runtime/hider/Kernels.h"
 #include "runtime/util/Parallel.h"
 #include "tessera/shading_abi.h"
@@ -73,6 +74,13 @@ constexpr size_t kStatsBytes = 32;
 // Output pixels per filter invocation (kernels/filter/filter.comp): each sample of the
 // block's footprint is loaded and placed once for all of them.
 constexpr uint32_t kFilterBlockX = 2, kFilterBlockY = 2;
+static_assert(kFilterBlockX * kFilterBlockY <= 8, "filter.comp writes out at most 8 outputs");
+// Runs of strata of the filter's footprint (FilterRegions.h): along y, 3 (the common filters'
+// rows reach output row 0, both or 1: 2.67 weights a sample instead of 4); along x, one. Each
+// region is a copy of the sample loop, and the code's size costs more than the weights it
+// saves past a few: with 3 x 3 regions (1.78 weights a sample) the 1080p bench sphere's filter
+// took 97 ms, with 1 x 3 86 ms, with the one loop before 96 ms.
+constexpr size_t kFilterRunsX = 1, kFilterRunsY = 3;
 // Pixels per side of an occupancy tile (kernels/hide/common.glsl HIDE_TILE).
 constexpr uint32_t kTile = 4;
 
@@ -140,7 +148,10 @@ class HiderImpl final : public Hider {
         std::to_string(opt_.xsamples) + "u\n#define YS " + std::to_string(opt_.ysamples) +
         "u\n#define BLOCK_X " + std::to_string(kFilterBlockX) + "u\n#define BLOCK_Y " +
         std::to_string(kFilterBlockY) + "u\n#define DEPTH " + (opt_.depth ? "1" : "0") +
-        "\n#define QUANTIZE " + std::to_string(quantizeVariant()) + "\n";
+        "\n#define QUANTIZE " + std::to_string(quantizeVariant()) + "\n" +
+        filterRegionsDefine(
+            filterRuns(opt_.xsamples, int(kFilterBlockX), 0.5 * opt_.xwidth, mx_, kFilterRunsX),
+            filterRuns(opt_.ysamples, int(kFilterBlockY), 0.5 * opt_.ywidth, my_, kFilterRunsY));
     maxBinding_ = ctx_.maxStorageBufferRange();
     maxSlots_ = uint32_t(std::min<size_t>(maxBinding_ / (kPoolVerts * kVertexBytes[0]),
                                           maxBinding_ / (kPoolVerts * 8)));
