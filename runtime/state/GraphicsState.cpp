@@ -342,8 +342,9 @@ void GraphicsState::request(const rib::Request& r) {
   } else if (n == "PixelFilter") {
     const std::string* f = stringArg(r, 0);
     if (!f) return;
-    static const std::set<std::string> known = {"box", "triangle", "catmull-rom", "gaussian",
-                                                "sinc"};
+    // The RISpec's five and PRMan's disk and mitchell: the filters the hider has.
+    static const std::set<std::string> known = {"box",  "triangle", "catmull-rom", "gaussian",
+                                                "sinc", "disk",     "mitchell"};
     if (!known.count(*f)) {
       report(rib::Severity::Warning, r, "unknown pixel filter \"" + *f + "\" (gaussian used)");
       options_.filter = "gaussian";

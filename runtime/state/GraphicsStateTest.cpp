@@ -202,6 +202,21 @@ TEST(GraphicsState, OrientationIsAbsoluteHandedness) {
   EXPECT_FALSE(w.geometry[3].attributes->orientationRH);
 }
 
+TEST(GraphicsState, PixelFiltersTheHiderHasAreKept) {
+  Parsed r(
+      "FrameBegin 1 PixelFilter \"mitchell\" 4 3 WorldBegin WorldEnd FrameEnd "
+      "FrameBegin 2 PixelFilter \"disk\" 3 3 WorldBegin WorldEnd FrameEnd "
+      "FrameBegin 3 PixelFilter \"bessel\" 6 6 WorldBegin WorldEnd FrameEnd");
+  ASSERT_EQ(r.cap.worlds.size(), 3u);
+  EXPECT_EQ(r.world(0).options.filter, "mitchell");
+  EXPECT_EQ(r.world(0).options.filterWidth[0], 4);
+  EXPECT_EQ(r.world(0).options.filterWidth[1], 3);
+  EXPECT_EQ(r.world(1).options.filter, "disk");
+  EXPECT_EQ(r.world(2).options.filter, "gaussian");  // unknown: warned, the default filter
+  ASSERT_EQ(r.diags.size(), 1u);
+  EXPECT_NE(r.diags[0].message.find("unknown pixel filter \"bessel\""), std::string::npos);
+}
+
 TEST(GraphicsState, DisplayAndSearchPath) {
   Parsed r(
       "Display \"a.tif\" \"file\" \"rgba\" Display \"+b.exr\" \"openexr\" \"z\" "
