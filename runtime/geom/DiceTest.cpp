@@ -21,10 +21,12 @@ struct Diced {
 };
 
 // Dices one grid of `prim` over the full parameter range, writing the optional globals
-// `globals`; the point block starts filled with `fill`.
+// `globals`, with the quadrics' kernel built for the types `quadrics`; the point block starts
+// filled with `fill`.
 Diced dice(vk::Context& ctx, const Primitive& prim, uint32_t nu, uint32_t nv,
            uint32_t numRows = TSL_ROW_BUILTIN_COUNT, GridDesc g = {},
-           uint32_t globals = TSL_GLOBALS_ALL, float fill = 0.0f) {
+           uint32_t globals = TSL_GLOBALS_ALL, float fill = 0.0f,
+           uint32_t quadrics = kAllQuadrics) {
   std::vector<uint32_t> words;
   uint32_t base = packPrimitive(prim, builtinRows(prim), &words);
   g.nu = nu;
@@ -34,7 +36,7 @@ Diced dice(vk::Context& ctx, const Primitive& prim, uint32_t nu, uint32_t nv,
   auto gb = vk::testing::upload(grids);
   auto pb = vk::testing::upload(words);
   vk::Buffer points = vk::testing::upload(std::vector<float>(numRows * TSL_MAX_GRID_POINTS, fill));
-  DiceKernels kernels(ctx, globals);
+  DiceKernels kernels(ctx, globals, quadrics);
   auto cl = ctx.begin();
   kernels.record(*cl, prim.family, gb, 0, 1, points, pb);
   ctx.submit(*cl);
@@ -134,6 +136,13 @@ TEST_F(GpuTest, QuadricFamiliesMatchAnalyticSurfaces) {
   for (const Case& c : cases) {
     Primitive p = quadric(c.t, c.q, m);
     Diced d = dice(ctx(), p, 11, 9);
+    // Kernels built for this type alone, and for it and the sphere, dice it bit for bit alike.
+    const uint32_t own = 1u << uint32_t(c.t),
+                   withSphere = own | 1u << uint32_t(QuadricType::Sphere);
+    for (uint32_t types : {own, withSphere}) {
+      Diced s = dice(ctx(), p, 11, 9, TSL_ROW_BUILTIN_COUNT, {}, TSL_GLOBALS_ALL, 0.0f, types);
+      EXPECT_EQ(s.points, d.points) << int(c.t) << " built for types " << types;
+    }
     for (uint32_t k = 0; k < 99; ++k) {
       double u = (k % 11) / 10.0, v = (k / 11) / 8.0;
       Vec3 e = m.transformPoint(c.f(u, v)), P = d.at3(TSL_ROW_P, k);

@@ -139,10 +139,12 @@ std::array<uint32_t, kDiceGridWords> packDiceGrid(const GridDesc& g, uint32_t da
       0,          0,          0,          0};
 }
 
-std::string diceKernelSource(Family f, uint32_t globals) {
+std::string diceKernelSource(Family f, uint32_t globals, uint32_t quadrics) {
   std::string defines = f == Family::Bicubic ? "#define DICE_BICUBIC 1\n" : "";
   if (globals != TSL_GLOBALS_ALL)
     defines += "#define DICE_GLOBALS " + std::to_string(globals) + "\n";
+  if (f == Family::Quadric && (quadrics & kAllQuadrics) != kAllQuadrics)
+    defines += "#define DICE_QUADRICS " + std::to_string(quadrics & kAllQuadrics) + "u\n";
   return "#version 450\n" + defines + embedded("include/tessera/shading_abi.h") + "\n#line 1\n" +
          embedded("dice/common.glsl") + "\n#line 1\n" + embedded(familyKernel(f));
 }
@@ -152,7 +154,7 @@ const vk::Pipeline& DiceKernels::pipeline(Family f) {
   if (!p) {
     spirv::GlslOptions o;
     o.name = familyKernel(f);
-    spirv::GlslResult r = spirv::compileCompute(diceKernelSource(f, globals_), o);
+    spirv::GlslResult r = spirv::compileCompute(diceKernelSource(f, globals_, quadrics_), o);
     if (!r.ok) throw vk::Error(std::string("dice kernel ") + familyKernel(f) + ":\n" + r.log);
     vk::PipelineDesc d;
     d.name = familyKernel(f);

@@ -57,17 +57,25 @@ uint32_t packPrimitive(const Primitive& prim, const std::vector<RowBinding>& row
 std::array<uint32_t, kDiceGridWords> packDiceGrid(const GridDesc& g, uint32_t dataBase,
                                                   uint32_t primBase, bool flipNormals);
 
+// Every quadric type (bit 1 << QuadricType): DiceKernels' default.
+inline constexpr uint32_t kAllQuadrics = 0x7F;
+
 // The GLSL source of a family's dice kernel (shading_abi.h + common.glsl + <family>.comp),
-// writing the optional globals `globals` (TSL_GLOBAL_* bits).
-std::string diceKernelSource(Family f, uint32_t globals = TSL_GLOBALS_ALL);
+// writing the optional globals `globals` (TSL_GLOBAL_* bits); the quadrics' kernel evaluates
+// only the types in `quadrics` (bits 1 << QuadricType).
+std::string diceKernelSource(Family f, uint32_t globals = TSL_GLOBALS_ALL,
+                             uint32_t quadrics = kAllQuadrics);
 
 class DiceKernels {
  public:
   // `globals` (TSL_GLOBAL_* bits): the optional shading globals the grids' kernels read
   // (sl::GroupQueries::globalsRead, united over the frame's groups); the others' rows are left
   // unwritten. P, Ng and the primitive variables are always written.
-  explicit DiceKernels(vk::Context& ctx, uint32_t globals = TSL_GLOBALS_ALL)
-      : ctx_(ctx), globals_(globals & TSL_GLOBALS_ALL) {}
+  // `quadrics`: the quadric types (bits 1 << QuadricType) of the grids the quadrics' kernel
+  // will dice (it computes every type it is built for at every point, see quadric.comp).
+  explicit DiceKernels(vk::Context& ctx, uint32_t globals = TSL_GLOBALS_ALL,
+                       uint32_t quadrics = kAllQuadrics)
+      : ctx_(ctx), globals_(globals & TSL_GLOBALS_ALL), quadrics_(quadrics & kAllQuadrics) {}
   // Compiled (SPIR-V cache on disk) and memoised; throws vk::Error on a build failure.
   const vk::Pipeline& pipeline(Family f);
   // Dices grids [first, first + count) of `grids`, all of family f, into `points`.
@@ -76,7 +84,7 @@ class DiceKernels {
 
  private:
   vk::Context& ctx_;
-  uint32_t globals_;
+  uint32_t globals_, quadrics_;
   std::shared_ptr<vk::Pipeline> pipelines_[kNumFamilies];
 };
 

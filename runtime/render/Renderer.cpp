@@ -599,7 +599,11 @@ void Renderer::renderWorld(const state::World& world) {
   st.hostMs["prepare"] += msSince(t0);
 
   std::array<bool, geom::kNumFamilies> families{};
-  for (const PrimRecord& r : prims) families[size_t(r.prim.family)] = true;
+  uint32_t quadrics = 0;  // the quadric types present (the quadrics' dice kernel is built for them)
+  for (const PrimRecord& r : prims) {
+    families[size_t(r.prim.family)] = true;
+    if (r.prim.family == geom::Family::Quadric) quadrics |= 1u << uint32_t(r.prim.quadric);
+  }
   // ---- Split ----
   t0 = Clock::now();
   std::vector<GridRec> grids;
@@ -704,8 +708,8 @@ void Renderer::renderWorld(const state::World& world) {
   }
   // The dice kernels write the rows of the globals some group reads (built on another thread
   // as soon as the context exists, meanwhile the shading groups' pipelines on this one).
-  dicerReady = hostAsync([&dicer, families, globalsRead, context = context_] {
-    dicer.emplace(*context.get(), globalsRead);
+  dicerReady = hostAsync([&dicer, families, globalsRead, quadrics, context = context_] {
+    dicer.emplace(*context.get(), globalsRead, quadrics);
     for (int f = 0; f < geom::kNumFamilies; ++f)
       if (families[size_t(f)]) dicer->pipeline(geom::Family(f));
   });
