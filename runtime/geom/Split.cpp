@@ -181,8 +181,11 @@ bool closedWithEyeOutside(const Primitive& prim, const state::Camera& cam) {
 // Which facing proofs apply to a primitive, decided once per primitive: the normal sign for
 // which facing away means culled, or 0 where that proof does not apply. Only undisplaced
 // quadrics: one-sided (Sides 1) patches facing away under the hider's facing rule, and, on
-// opaque closed surfaces seen from outside (Primitive::opaque: known before shading), patches
-// whose outward normal faces away whatever the Sides (hidden by the front).
+// two-sided opaque closed surfaces seen from outside (Primitive::opaque: known before
+// shading), patches whose outward normal faces away (hidden by the front). Not on one-sided
+// ones: there the front is drawn only where the visible side is the outside, and then the
+// one-sided proof is the same test; with the normals turned inward the front is not drawn and
+// the inside of the back half is what shows (both proofs together culled all of it).
 struct FacingCull {
   double oneSided = 0, closed = 0;
 };
@@ -191,7 +194,7 @@ FacingCull facingCullOf(const Primitive& prim, const state::Camera& cam) {
   FacingCull c;
   if (prim.family != Family::Quadric || !prim.attributes || prim.attributes->displacement) return c;
   if (prim.attributes->sides == 1) c.oneSided = prim.flipNormals ? -1.0 : 1.0;
-  if (prim.opaque && closedWithEyeOutside(prim, cam)) {
+  if (prim.attributes->sides != 1 && prim.opaque && closedWithEyeOutside(prim, cam)) {
     // Outward in camera space: the object-space normal, flipped by a mirroring transform.
     const Matrix& m = prim.objectToCamera;
     double det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -

@@ -166,18 +166,6 @@ TEST_F(GpuTest, MatteSphereUnderDistantLightIsLambertian) {
 
 // Test 2: sum of alpha = area of the perspective projection of a sphere (an ellipse).
 TEST_F(GpuTest, SphereCoverageEqualsProjectedEllipseArea) {
-  // Sphere radius 1 at camera (0.8, 0, 6) (all of it on screen); fov 40 on 200x200.
-  Rendered r = render(R"(
-    Format 200 200 1
-    Projection "perspective" "fov" [40]
-    PixelSamples 4 4
-    Translate 0.8 0 6
-    WorldBegin
-      Surface "constant"
-      Sphere 1 -1 1 360
-    WorldEnd)");
-  double sum = 0;
-  for (size_t i = 0; i < r.image.rgba.size(); i += 4) sum += r.image.rgba[i + 3];
   // Cone of half-angle alpha around the axis c, at angle theta from +z, cut by the plane z = 1:
   // an ellipse of area pi cos(a) sin^2(a) / (cos^2(a) - sin^2(theta))^(3/2).
   double d = std::sqrt(0.8 * 0.8 + 36), a = std::asin(1 / d), th = std::atan2(0.8, 6.0);
@@ -185,7 +173,25 @@ TEST_F(GpuTest, SphereCoverageEqualsProjectedEllipseArea) {
   double area = M_PI * std::cos(a) * std::sin(a) * std::sin(a) / std::pow(A, 1.5);
   double pixelsPerUnit = 200 / (2 * std::tan(20 * M_PI / 180));  // screen window [-1,1]
   double expect = area * pixelsPerUnit * pixelsPerUnit;
-  EXPECT_NEAR(sum, expect, 0.005 * expect);
+  // Whichever side is visible, the silhouette is the same: one-sided with the normals turned
+  // inward shows the inside of the far half (the near half faces away and is not drawn).
+  for (const char* sides : {"", "Sides 1", "Sides 1 ReverseOrientation", "ReverseOrientation"}) {
+    SCOPED_TRACE(sides);
+    // Sphere radius 1 at camera (0.8, 0, 6) (all of it on screen); fov 40 on 200x200.
+    Rendered r = render(std::string(R"(
+      Format 200 200 1
+      Projection "perspective" "fov" [40]
+      PixelSamples 4 4
+      Translate 0.8 0 6
+      WorldBegin
+        Surface "constant"
+        )") + sides + R"(
+        Sphere 1 -1 1 360
+      WorldEnd)");
+    double sum = 0;
+    for (size_t i = 0; i < r.image.rgba.size(); i += 4) sum += r.image.rgba[i + 3];
+    EXPECT_NEAR(sum, expect, 0.005 * expect);
+  }
 }
 
 // Test 3: no pinholes: inside the silhouette every pixel is fully covered.
