@@ -1,6 +1,7 @@
 #version 450
-// resolve() last step: the pixel filter. One invocation per 2 x 2 output pixels of a band: the
-// weighted average of the samples of the neighbouring pixels within the filter's support
+// resolve() last step: the pixel filter. One invocation per block of BLOCK_X x BLOCK_Y output
+// pixels of a band (runtime/hider/Hider.h kFilterBlockX, kFilterBlockY): the weighted average
+// of the samples of the neighbouring pixels within the filter's support
 // (|dx| <= xwidth/2, |dy| <= ywidth/2 from the pixel centre), normalised by the sum of the
 // weights; premultiplied RGBA. Depth is the nearest sample inside the pixel itself
 // (a "min" depth filter: filtering depth across an edge would invent depths).
@@ -139,9 +140,9 @@ float filterWeight(float x, float y) {
 #endif
 }
 
-// One invocation filters a block of 2 x 2 output pixels: each sample of the block's footprint
-// is loaded and placed (jitter hash) once and weighted for the outputs whose support holds it,
-// instead of once per output pixel (loads were half the pass on lavapipe).
+// One invocation filters a block of BLOCK_X x BLOCK_Y output pixels: each sample of the block's
+// footprint is loaded and placed (jitter hash) once and weighted for the outputs whose support
+// holds it, instead of once per output pixel (loads were half the pass on lavapipe).
 #ifndef BLOCK_X
 #define BLOCK_X 2u
 #define BLOCK_Y 2u

@@ -31,12 +31,19 @@ TEST(FilterRegions, DefaultGaussianRowsReachOneOutputRowBothOrTheOther) {
             "R(2, 14, 3u, 3u, 10, 14, 2u, 0u)\n");
 }
 
+TEST(FilterRegions, FourOutputRowsMakeFiveRuns) {
+  // The hider's 2 x 4 blocks: rows of strata reach output row 0, rows 0-1, 1-2, 2-3 or 3.
+  const std::vector<FilterRun> expected = {
+      {2, 6, 1u, 0u}, {6, 10, 3u, 0u}, {10, 14, 6u, 0u}, {14, 18, 12u, 0u}, {18, 22, 8u, 0u}};
+  EXPECT_EQ(filterRuns(4, 4, 1.0, 1, 5), expected);
+}
+
 TEST(FilterRegions, RunsHoldEverySampleTheSupportHolds) {
   const double widths[] = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0};
   for (double width : widths)
     for (int strata = 1; strata <= 6; ++strata)
-      for (int outputs = 1; outputs <= 3; ++outputs)
-        for (size_t maxRuns = 1; maxRuns <= 4; ++maxRuns) {
+      for (int outputs = 1; outputs <= 4; ++outputs)
+        for (size_t maxRuns = 1; maxRuns <= 5; ++maxRuns) {
           SCOPED_TRACE(::testing::Message() << "width " << width << " strata " << strata
                                             << " outputs " << outputs << " runs " << maxRuns);
           const int margin = marginOf(width);

@@ -71,15 +71,17 @@ struct FilterPush {
 };
 
 constexpr size_t kStatsBytes = 32;
-// Output pixels per filter invocation (kernels/filter/filter.comp): each sample of the
-// block's footprint is loaded and placed once for all of them.
-constexpr uint32_t kFilterBlockX = 2, kFilterBlockY = 2;
+// Output pixels per filter invocation: kFilterBlockX x kFilterBlockY (Hider.h).
 static_assert(kFilterBlockX * kFilterBlockY <= 8, "filter.comp writes out at most 8 outputs");
 // Runs of strata of the filter's footprint (FilterRegions.h): along y, 3 (the common filters'
-// rows reach output row 0, both or 1: 2.67 weights a sample instead of 4); along x, one. Each
-// region is a copy of the sample loop, and the code's size costs more than the weights it
-// saves past a few: with 3 x 3 regions (1.78 weights a sample) the 1080p bench sphere's filter
-// took 97 ms, with 1 x 3 86 ms, with the one loop before 96 ms.
+// rows of strata reach output row 0, both rows or row 1: 2.67 weights a sample instead of 4);
+// along x, one. Each region is a copy of the sample loop, and the code's size costs more than
+// the weights it saves past a few. The 1080p bench sphere's filter pass, alternating runs: one
+// loop 96 ms, 3 x 3 regions (1.78 weights a sample) 97, 1 x 3 86. Larger blocks with more
+// runs made the pass faster still (2 x 4 blocks with 1 x 5 regions: 72 ms against 80) but not
+// the run (1080p 0.436 s against 0.435, 640x480 0.198 against 0.194): lavapipe builds the
+// kernel again every run (SPIR-V to NIR to LLVM IR), and the larger kernel's build took what
+// the pass saved.
 constexpr size_t kFilterRunsX = 1, kFilterRunsY = 3;
 // Pixels per side of an occupancy tile (kernels/hide/common.glsl HIDE_TILE).
 constexpr uint32_t kTile = 4;
@@ -681,13 +683,14 @@ class HiderImpl final : public Hider {
             out[size_t(d) * tilesX + x] = 1;
     return out;
   }
-  // Where filter.comp splits a band's blocks (2 x 2 output pixels, row-major) between the two
-  // halves of its dispatch: at the row of blocks where their estimated cost halves. llvmpipe
-  // gives each of its threads a fixed contiguous share of a dispatch's workgroups (see
-  // band_args.comp, the raster's split); a band's top half can hold all of an object and its
-  // bottom half none. A block whose footprint reaches a touched tile filters its 12 x 12 strata
-  // (cost 32); any other returns after its tile test (cost 1). `touchedBlocks[ty]`: the blocks
-  // of a row of blocks in tile row ty that reach a touched tile (touchedBlocksPerTileRow).
+  // Where filter.comp splits a band's blocks (kFilterBlockX x kFilterBlockY output pixels,
+  // row-major) between the two halves of its dispatch: at the row of blocks where their estimated
+  // cost halves. llvmpipe gives each of its threads a fixed contiguous share of a dispatch's
+  // workgroups (see band_args.comp, the raster's split); a band's top half can hold all of an
+  // object and its bottom half none. A block whose footprint reaches a touched tile filters its
+  // footprint's strata (kFilterTouchedBlockCost); any other returns after its tile test (cost 1).
+  // `touchedBlocks[ty]`: the blocks of a row of blocks in tile row ty that reach a touched tile
+  // (touchedBlocksPerTileRow).
   HiderStats::DispatchSplit filterSplit(const std::vector<uint32_t>& touchedBlocks, uint32_t out0,
                                         uint32_t outRows, uint32_t outW) const {
     const uint32_t blocksX = ceilDiv(outW, kFilterBlockX),
@@ -695,7 +698,7 @@ class HiderImpl final : public Hider {
     auto rowCost = [&](uint32_t r) {
       // Region row of the block row's first pixel (the region starts my_ rows above the crop).
       const uint64_t t = touchedBlocks[(out0 + r * kFilterBlockY + uint32_t(my_)) / kTile];
-      return 32 * t + (blocksX - t);
+      return uint64_t(kFilterTouchedBlockCost) * t + (blocksX - t);
     };
     HiderStats::DispatchSplit f;
     f.items = blocksX * blockRows;

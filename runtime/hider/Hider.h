@@ -142,6 +142,13 @@ struct Image {
   HiderOptions::ByteQuantize rgba8Quantize;
 };
 
+// The pixel filter's blocks (kernels/filter/filter.comp): one invocation filters
+// kFilterBlockX x kFilterBlockY output pixels, loading and placing each sample of the block's
+// footprint once for all of them. In the split of its dispatch (HiderStats::filterSplits) a
+// block whose footprint reaches an occupied tile costs kFilterTouchedBlockCost, any other 1:
+// the others return after their tile test.
+inline constexpr uint32_t kFilterBlockX = 2, kFilterBlockY = 2, kFilterTouchedBlockCost = 32;
+
 struct HiderStats {
   uint64_t micropolygons = 0;  // micropolygons hidden (all of every grid), counted on the GPU
   uint64_t samples = 0;        // point samples evaluated (region pixels x PixelSamples)

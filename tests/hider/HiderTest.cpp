@@ -944,9 +944,10 @@ TEST_F(GpuTest, HiderSplitsEachBandsRasterWhereItsCostHalves) {
 }
 
 // The filter's blocks are split between the dispatch's halves where their estimated cost halves
-// (a block reaching an occupied tile costs 32 times an empty one): with a disc in the top
-// quarter of the frame the split lies there, not at the middle, the two sides' costs differ by
-// at most one row of blocks, and every pixel is still filtered once (the disc's coverage).
+// (a block reaching an occupied tile costs kFilterTouchedBlockCost times an empty one): with a
+// disc in the top quarter of the frame the split lies there, not at the middle, the two sides'
+// costs differ by at most one row of blocks, and every pixel is still filtered once (the
+// disc's coverage).
 TEST_F(GpuTest, HiderSplitsTheFilterWhereItsCostHalves) {
   HiderOptions o = baseOptions(96, 96);
   const double R = 10.3;
@@ -955,20 +956,22 @@ TEST_F(GpuTest, HiderSplitsTheFilterWhereItsCostHalves) {
   Image im = hideGrids(ctx(), o, grids, 1, &stats);
   ASSERT_EQ(stats.filterSplits.size(), 1u);
   const HiderStats::DispatchSplit& f = stats.filterSplits[0];
-  const uint32_t blocksX = 96 / 2;
-  EXPECT_EQ(f.items, blocksX * (96 / 2));
+  static_assert(96 % kFilterBlockX == 0 && 96 % kFilterBlockY == 0);
+  const uint32_t blocksX = 96 / kFilterBlockX, cost = kFilterTouchedBlockCost;
+  EXPECT_EQ(f.items, blocksX * (96 / kFilterBlockY));
   EXPECT_EQ(f.split % blocksX, 0u);  // at a row of blocks
   EXPECT_LT(f.split, f.items / 3) << "the disc lies in the top quarter";
   EXPECT_GT(f.split, 0u);
-  // A row of blocks costs blocksX (all empty) to 32 blocksX (all reaching the disc's tiles).
+  // A row of blocks costs blocksX (all empty) to cost x blocksX (all reaching the disc's tiles).
   EXPECT_GT(f.largest, uint64_t(blocksX));
-  EXPECT_LE(f.largest, uint64_t(32) * blocksX);
+  EXPECT_LE(f.largest, uint64_t(cost) * blocksX);
   EXPECT_LE(f.before > f.after ? f.before - f.after : f.after - f.before, f.largest);
-  // Every block costs 1 or 32, and the disc's blocks (its area over 4 pixels a block, at least)
-  // cost 32.
+  // Every block costs 1 or `cost`, and the disc's blocks (its area over a block's pixels, at
+  // least) cost `cost`.
   const uint64_t total = f.before + f.after;
-  EXPECT_EQ((total - f.items) % 31, 0u);
-  EXPECT_GE((total - f.items) / 31, uint64_t(kPi * R * R / 4));
+  EXPECT_EQ((total - f.items) % (cost - 1), 0u);
+  EXPECT_GE((total - f.items) / (cost - 1),
+            uint64_t(kPi * R * R / (kFilterBlockX * kFilterBlockY)));
   EXPECT_NEAR(alphaSum(im), polygonArea(R, 16 * 15), 0.005 * kPi * R * R);
   EXPECT_FLOAT_EQ(alphaAt(im, 30, 15), 1.0f);
   EXPECT_FLOAT_EQ(alphaAt(im, 90, 90), 0.0f);
