@@ -21,6 +21,7 @@
 #define QUANTIZE 0
 #endif
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_control_flow_attributes : require
 #include "hide/common.glsl"
 
 layout(local_size_x = 64) in;
@@ -73,28 +74,28 @@ layout(push_constant) uniform Push {
 
 // The displays' quantization (runtime/output/Display.cpp ditherNoise and prepare), bit for bit:
 // the same hash, the same float operations in the same order (precise: no fused multiply-add),
-// std::round's halves away from zero, std::clamp's comparisons.
-float ditherNoise(uint seed, uint pixel, uint channel) {
-  uint x = seed * 0x9E3779B1u ^ pixel * 0x85EBCA77u ^ (channel + 1u) * 0xC2B2AE3Du;
+// std::round's halves away from zero, std::clamp's comparisons. The four channels as one vector
+// (channel c's noise hashes c + 1): per channel the same operations, and a quarter of the code,
+// which lavapipe builds again every run (the per-channel version, unrolled over the block's
+// outputs, was a third of the filter kernel's build).
+uint quantizeRgba8(vec4 c, uint pixel) {
+  uvec4 x = uvec4(pc.qSeed * 0x9E3779B1u ^ pixel * 0x85EBCA77u) ^ (uvec4(1u, 2u, 3u, 4u) * 0xC2B2AE3Du);
   x ^= x >> 16;
   x *= 0x7feb352du;
   x ^= x >> 15;
   x *= 0x846ca68bu;
   x ^= x >> 16;
-  return float(x >> 8) * (2.0 / 16777216.0) - 1.0;
-}
-uint quantizeChannel(float v, uint pixel, uint channel) {
-  precise float noise = pc.qDither != 0.0 ? pc.qDither * ditherNoise(pc.qSeed, pixel, channel) : 0.0;
-  precise float x = pc.qOne * v + noise;
-  precise float t = trunc(x);
-  precise float f = x - t;  // exact
-  if (abs(f) >= 0.5) t += sign(x);
-  float q = t < pc.qMin ? pc.qMin : (pc.qMax < t ? pc.qMax : t);
-  return isnan(q) ? 0u : uint(q);
-}
-uint quantizeRgba8(vec4 c, uint pixel) {
-  return quantizeChannel(c.r, pixel, 0u) | quantizeChannel(c.g, pixel, 1u) << 8 |
-         quantizeChannel(c.b, pixel, 2u) << 16 | quantizeChannel(c.a, pixel, 3u) << 24;
+  precise vec4 dither = vec4(x >> 8) * (2.0 / 16777216.0) - 1.0;
+  precise vec4 noise = pc.qDither != 0.0 ? pc.qDither * dither : vec4(0.0);
+  precise vec4 v = pc.qOne * c + noise;
+  precise vec4 t = trunc(v);
+  precise vec4 f = v - t;  // exact
+  precise vec4 rounded = t + sign(v);
+  t = mix(t, rounded, greaterThanEqual(abs(f), vec4(0.5)));
+  vec4 q = mix(mix(t, vec4(pc.qMax), lessThan(vec4(pc.qMax), t)), vec4(pc.qMin),
+               lessThan(t, vec4(pc.qMin)));
+  uvec4 u = mix(uvec4(q), uvec4(0u), isnan(q));
+  return u.x | u.y << 8 | u.z << 16 | u.w << 24;
 }
 
 const float PI = 3.14159265358979;
@@ -266,11 +267,17 @@ void main() {
   accumulateRegion(tx0, tx1, maskX, testX, ty0, ty1, maskY, testY);
   FILTER_REGIONS
 #undef R
-  for (uint k = 0u; k < BN; ++k) {
-    if (!outValid[k]) continue;
+  vec4 colours[BN];
+  for (uint k = 0u; k < BN; ++k) colours[k] = wsum[k] != 0.0 ? sum[k] / wsum[k] : vec4(0.0);
+  // The outputs written in a loop that is not unrolled: one copy of the quantization instead
+  // of one per output (lavapipe builds the kernel every run). Its colour is picked by
+  // selects: an array indexed by the loop's counter would live in scratch memory.
+  [[dont_unroll]] for (uint k = 0u; k < BN; ++k) {
     uint ox = ox0 + k % BX, oy = oy0 + k / BX;
+    if (!(ox < pc.outW && oy < pc.outRow0 + pc.outRows)) continue;
     uint o = oy * pc.outW + ox;
-    vec4 colour = wsum[k] != 0.0 ? sum[k] / wsum[k] : vec4(0.0);
+    vec4 colour = colours[0];
+    [[unroll]] for (uint j = 1u; j < BN; ++j) colour = j == k ? colours[j] : colour;
 #if QUANTIZE
     outBytes[o] = quantizeRgba8(colour, o);
 #else

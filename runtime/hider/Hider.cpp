@@ -73,16 +73,17 @@ struct FilterPush {
 constexpr size_t kStatsBytes = 32;
 // Output pixels per filter invocation: kFilterBlockX x kFilterBlockY (Hider.h).
 static_assert(kFilterBlockX * kFilterBlockY <= 8, "filter.comp writes out at most 8 outputs");
-// Runs of strata of the filter's footprint (FilterRegions.h): along y, 3 (the common filters'
-// rows of strata reach output row 0, both rows or row 1: 2.67 weights a sample instead of 4);
-// along x, one. Each region is a copy of the sample loop, and the code's size costs more than
-// the weights it saves past a few. The 1080p bench sphere's filter pass, alternating runs: one
-// loop 96 ms, 3 x 3 regions (1.78 weights a sample) 97, 1 x 3 86. Larger blocks with more
-// runs made the pass faster still (2 x 4 blocks with 1 x 5 regions: 72 ms against 80) but not
-// the run (1080p 0.436 s against 0.435, 640x480 0.198 against 0.194): lavapipe builds the
-// kernel again every run (SPIR-V to NIR to LLVM IR), and the larger kernel's build took what
-// the pass saved.
-constexpr size_t kFilterRunsX = 1, kFilterRunsY = 3;
+// Runs of strata of the filter's footprint (FilterRegions.h): along y, 5 (with the common
+// filters, rows of strata reach output row 0, rows 0 and 1, ..., or row 3: 3.2 weights a sample
+// instead of 8); along x, one. Each region is a copy of the sample loop, and lavapipe builds
+// the kernel again every run (SPIR-V to NIR to LLVM IR): the code's size costs more than the
+// weights it saves past a few regions. The 1080p bench sphere, alternating runs: 2 x 2 blocks,
+// one loop: filter pass 96 ms; 3 x 3 regions (1.78 weights a sample) 97; 1 x 3 86. 2 x 4
+// blocks with 1 x 5 regions 72 against 80 for 2 x 2 and 1 x 3, but the run no faster (its
+// build 20 ms of CPU against 13) until the outputs were quantized in a loop left rolled and
+// the quantization written for the four channels at once (build 12 ms, pass 65 against 68).
+// 2 x 6, 3 x 4, 4 x 4 and 2 x 8 blocks filtered about as fast and built 30-60% longer.
+constexpr size_t kFilterRunsX = 1, kFilterRunsY = 5;
 // Pixels per side of an occupancy tile (kernels/hide/common.glsl HIDE_TILE).
 constexpr uint32_t kTile = 4;
 

@@ -146,8 +146,9 @@ struct Image {
 // kFilterBlockX x kFilterBlockY output pixels, loading and placing each sample of the block's
 // footprint once for all of them. In the split of its dispatch (HiderStats::filterSplits) a
 // block whose footprint reaches an occupied tile costs kFilterTouchedBlockCost, any other 1:
-// the others return after their tile test.
-inline constexpr uint32_t kFilterBlockX = 2, kFilterBlockY = 2, kFilterTouchedBlockCost = 32;
+// the others return after their tile test. (32 was the weight of the 2 x 2 blocks; a 2 x 4
+// block loads 240 samples instead of 144 and computes 768 weights instead of 384.)
+inline constexpr uint32_t kFilterBlockX = 2, kFilterBlockY = 4, kFilterTouchedBlockCost = 56;
 
 struct HiderStats {
   uint64_t micropolygons = 0;  // micropolygons hidden (all of every grid), counted on the GPU
