@@ -125,9 +125,13 @@ bool hideTieInside(vec2 d) { return d.y > 0.0 || (d.y == 0.0 && d.x < 0.0); }
 // Which of the two triangles of a micropolygon are kept: triangle A = (v00, v10, v11),
 // triangle B = (v00, v11, v01). A triangle faces the camera when its raster-space area (in
 // that vertex order, x right, y down) is positive; TSL_GRID_FLIP_NORMALS reverses the rule,
-// TSL_GRID_TWO_SIDED keeps both. Zero-area triangles cover nothing.
+// TSL_GRID_TWO_SIDED keeps both, unless TSL_GRID_HIDDEN_BACK says the back (by the outward
+// normal: dPdu x dPdv, reversed by TSL_GRID_OUTWARD_FLIP) is hidden by the front anyway.
+// Zero-area triangles cover nothing.
 bool hideKeepTriangle(float area, uint flags) {
   if (area == 0.0 || isnan(area)) return false;
+  if ((flags & TSL_GRID_HIDDEN_BACK) != 0u)
+    return (area > 0.0) != ((flags & TSL_GRID_OUTWARD_FLIP) != 0u);
   if ((flags & TSL_GRID_TWO_SIDED) != 0u) return true;
   bool front = area > 0.0;
   if ((flags & TSL_GRID_FLIP_NORMALS) != 0u) front = !front;

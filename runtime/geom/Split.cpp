@@ -559,7 +559,10 @@ bool splitUniform(const Primitive& prim, uint32_t primIndex, uint32_t face,
         ++stats->backFacing;
         continue;
       }
-      out->push_back({primIndex, face, u0, u1, v0, v1, col.count + 1, row.count + 1});
+      out->push_back({primIndex, face, u0, u1, v0, v1, col.count + 1, row.count + 1,
+                      int8_t(cull.closed > 0   ? 1
+                             : cull.closed < 0 ? -1
+                                               : 0)});
     }
   return true;
 }

@@ -15,6 +15,12 @@ struct GridDesc {
   uint32_t face = 0;
   float u0 = 0, u1 = 1, v0 = 0, v1 = 1;
   uint32_t nu = 2, nv = 2;  // vertices; nu * nv <= kMaxGridPoints
+  // Nonzero on a grid of a two-sided closed opaque surface seen from outside, diced without
+  // cracks (its face's grids share their edges' vertices): the sign of dPdu x dPdv (camera
+  // space) against the outward normal. The front of the surface hides its back there, so the
+  // hider may drop back-facing micropolygons (TSL_GRID_HIDDEN_BACK) as it does on one-sided
+  // surfaces.
+  int8_t outward = 0;
 };
 
 struct SplitOptions {

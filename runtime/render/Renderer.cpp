@@ -834,6 +834,9 @@ void Renderer::renderWorld(const state::World& world) {
       t.lightList = p.lightList;
       t.objectToCurrent = p.objectMatrix;
       t.flags = p.flags;
+      // The hidden back of a closed surface (Split.h GridDesc::outward).
+      if (g.desc.outward != 0)
+        t.flags |= TSL_GRID_HIDDEN_BACK | (g.desc.outward < 0 ? TSL_GRID_OUTWARD_FLIP : 0u);
       t.primitive = p.id;
       t.queries = p.queries;
       t.constants = p.constants;

@@ -174,8 +174,12 @@ TEST_F(GpuTest, SphereCoverageEqualsProjectedEllipseArea) {
   double pixelsPerUnit = 200 / (2 * std::tan(20 * M_PI / 180));  // screen window [-1,1]
   double expect = area * pixelsPerUnit * pixelsPerUnit;
   // Whichever side is visible, the silhouette is the same: one-sided with the normals turned
-  // inward shows the inside of the far half (the near half faces away and is not drawn).
-  for (const char* sides : {"", "Sides 1", "Sides 1 ReverseOrientation", "ReverseOrientation"}) {
+  // inward shows the inside of the far half (the near half faces away and is not drawn); a
+  // two-sided closed opaque sphere has its hidden back dropped by the hider (outward normals,
+  // which a mirroring transform turns against dPdu x dPdv).
+  for (const char* sides :
+       {"", "Sides 1", "Sides 1 ReverseOrientation", "ReverseOrientation", "Scale 1 -1 1",
+        "Scale 1 -1 1 Sides 1", "Scale 1 -1 1 Sides 1 ReverseOrientation"}) {
     SCOPED_TRACE(sides);
     // Sphere radius 1 at camera (0.8, 0, 6) (all of it on screen); fov 40 on 200x200.
     Rendered r = render(std::string(R"(

@@ -150,6 +150,12 @@
 /* Oi is 1 at every point, known before shading (the shaders leave Oi = Os, and Os is 1): the
    hider keeps no per-vertex colour or opacity of a grid that is also "constant". */
 #define TSL_GRID_OPAQUE 64u
+/* The grid belongs to a closed opaque surface seen from outside, diced without cracks: where
+   its outward side faces away the front of the same surface hides it, and the hider drops
+   those triangles even when the surface is two-sided. Outward is the side dPdu x dPdv points
+   to, or the other one with TSL_GRID_OUTWARD_FLIP (a mirroring transform). */
+#define TSL_GRID_HIDDEN_BACK 128u
+#define TSL_GRID_OUTWARD_FLIP 256u
 
 /* TslLight.flags */
 #define TSL_LIGHT_ON 1u
