@@ -6,7 +6,7 @@
 // the list by it). One invocation per slot; bands ascend and do not overlap in output rows.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 layout(local_size_x = 64) in;
-// Per slot: region rows [x, y] of its opaque micropolygons (x > y: none) and their raster
+// Per slot: region rows [~x, y] of its opaque micropolygons (~x > y: none) and their raster
 // cost (setup.comp).
 layout(std430, binding = 0) readonly buffer SlotRows { uvec4 slotRows[]; };
 layout(std430, binding = 1) readonly buffer BandRows { uvec2 bandRows[]; };  // [row0, row1)
@@ -22,6 +22,7 @@ void main() {
               gl_LocalInvocationID.x;
   if (slot >= pc.numSlots) return;
   uvec4 rows = slotRows[slot];
+  rows.x = ~rows.x;
   if (rows.x > rows.y) return;
   // The slot's cost in a band: its share of the slot's rows (a grid's micropolygons spread
   // about evenly over them), from 1 to 65536.

@@ -4,9 +4,10 @@
 // micropolygons are rasterised straight from their rectangles (raster.comp); transparent
 // ones (some corner Oi < OPAQUE, or every one with pc.allLayered) are counted in every pixel
 // of their rectangle, for the per-pixel candidate lists of the layered compositor (prefix
-// sum, then scatter.comp). Counts the smooth opaque ones (stats[5]: the host then picks the
-// raster and filter variants), and marks the occupancy tiles (common.glsl) its rectangle
-// reaches. One invocation per micropolygon slot.
+// sum, then scatter.comp). Counts the kept, transparent and smooth opaque ones per slot
+// (slotRows: the host then picks the raster and filter variants), the slot's micropolygons
+// in stats[0], and marks the occupancy tiles (common.glsl) its rectangle reaches. One
+// invocation per micropolygon slot.
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "include/tessera/shading_abi.h"
 #include "hide/common.glsl"
@@ -16,9 +17,13 @@ layout(local_size_x = 256) in;
 layout(std430, binding = 4) writeonly buffer Rects { uvec2 rects[]; };
 layout(std430, binding = 5) buffer Counts { uint counts[]; };
 layout(std430, binding = 6) buffer Stats { uint stats[]; };
-// Region rows [x, y] the slot's opaque micropolygons reach (x > y: none) and the raster's
-// estimated cost of them (z), for band_bin.comp.
-layout(std430, binding = 7) writeonly buffer SlotRows { uvec4 slotRows[]; };
+// Per slot, four words the host zeroed: ~(first region row) and last region row its opaque
+// micropolygons reach (first > last: none), the raster's estimated cost of them, and the
+// slot's kept micropolygons: visible | transparent << 8 | smooth opaque << 16 (at most 225
+// each). band_bin.comp reads the rows and the cost, the host the counts. Each subgroup adds
+// its share with atomics: no workgroup barrier (llvmpipe runs one as a coroutine switch of
+// every lane group: the pass's two were a sixth of it).
+layout(std430, binding = 7) buffer SlotRows { uint slotRows[]; };
 layout(std430, binding = 8) writeonly buffer TileFlags { uint tileFlags[]; };
 
 #include "hide/micropolygon.glsl"
@@ -28,8 +33,6 @@ layout(push_constant) uniform Push {
   float nearClip, farClip;
   uint numSlots, allLayered;
 } pc;
-
-shared uint sharedVisible, sharedTransparent, sharedSmooth, sharedRow0, sharedRow1, sharedCost;
 
 bool opaque(uint v) {
   return all(greaterThanEqual(vec3(hideVerts1(v).zw, hideVerts2(v)), vec3(HIDE_OPAQUE)));
@@ -41,15 +44,6 @@ bool opaque(uint v) {
 void main() {
   uint slot = hideGroupIndex();
   uint k = gl_LocalInvocationID.x;
-  if (k == 0u) {
-    sharedVisible = 0u;
-    sharedTransparent = 0u;
-    sharedSmooth = 0u;
-    sharedRow0 = HIDE_INVALID;
-    sharedRow1 = 0u;
-    sharedCost = 0u;
-  }
-  barrier();
   uvec4 info = slot < pc.numSlots ? hideGridInfo(slot) : uvec4(0u);
   uint nu = max(info.x, 1u);
   uint i = k % nu, j = k / nu;
@@ -125,19 +119,10 @@ void main() {
   for (uint ty = tileLo.y; ty <= tileHi.y; ++ty)
     for (uint tx = tileLo.x; tx <= tileHi.x; ++tx) tileFlags[ty * tilesX + tx] = 1u;
   if (subgroupElect() && visible != 0u) {
-    atomicAdd(sharedVisible, visible);
-    atomicAdd(sharedTransparent, transparentCount);
-    atomicAdd(sharedSmooth, smoothCount);
-    atomicMin(sharedRow0, row0);
-    atomicMax(sharedRow1, row1);
-    atomicAdd(sharedCost, cost);
+    atomicMax(slotRows[4u * slot], ~row0);
+    atomicMax(slotRows[4u * slot + 1u], row1);
+    atomicAdd(slotRows[4u * slot + 2u], cost);
+    atomicAdd(slotRows[4u * slot + 3u], visible | transparentCount << 8 | smoothCount << 16);
   }
-  barrier();
-  if (k == 0u && slot < pc.numSlots) {
-    atomicAdd(stats[0], info.w);
-    atomicAdd(stats[1], sharedVisible);
-    atomicAdd(stats[4], sharedTransparent);
-    atomicAdd(stats[5], sharedSmooth);
-    slotRows[slot] = uvec4(sharedRow0, sharedRow1, sharedCost, 0u);
-  }
+  if (k == 0u && slot < pc.numSlots) atomicAdd(stats[0], info.w);
 }

@@ -251,6 +251,7 @@ class HiderImpl final : public Hider {
       cmd->fill(offsets, 0, offsets.size(), 0);
       cmd->fill(statsBuf, 0, kStatsBytes, 0);
       cmd->fill(tileFlags, 0, tileFlags.size(), 0);
+      cmd->fill(slotRows, 0, slotRows.size(), 0);
       if (slots_ == 0) cmd->fill(gridInfo_, 0, gridInfo_.size(), 0);
       cmd->barrier();
       cmd->beginPass("hide.setup");
@@ -270,6 +271,21 @@ class HiderImpl final : public Hider {
     }
     uint32_t counters[kStatsBytes / 4];
     ctx_.download(statsBuf, counters, kStatsBytes);
+    {
+      // The slots' kept micropolygons (setup.comp): visible, transparent, smooth and opaque.
+      std::vector<uint32_t> rows(size_t(numSlots) * 4);
+      ctx_.download(slotRows, rows.data(), rows.size() * 4);
+      uint64_t visible = 0, transparent = 0, smooth = 0;
+      for (size_t s = 0; s < numSlots; ++s) {
+        const uint32_t c = rows[s * 4 + 3];
+        visible += c & 0xFF;
+        transparent += (c >> 8) & 0xFF;
+        smooth += c >> 16;
+      }
+      counters[1] = uint32_t(visible);
+      counters[4] = uint32_t(transparent);
+      counters[5] = uint32_t(smooth);
+    }
     const bool anyTransparent = counters[4] != 0;
     // The tiles whose samples a band's passes can touch: the occupied ones (every sample the
     // raster or the compositor writes lies in a kept micropolygon's rectangle) and those within
