@@ -230,11 +230,15 @@ TEST(Split, OneSidedBackFacingGridsAreCulledOnlyWhenWhollyAway) {
   }
 }
 
-TEST(Split, OpaqueClosedSphereLosesItsHiddenHalfWhateverTheSides) {
+TEST(Split, OpaqueClosedSphereLosesItsHiddenHalfWhateverItsOrientation) {
   for (bool reverse : {false, true}) {
     SphereSplit all = splitBenchSphere(2, reverse), opaque = splitBenchSphere(2, reverse, true);
     EXPECT_EQ(all.stats.backFacing, 0u);
     EXPECT_GT(opaque.stats.backFacing, 0u);
+    // The kept grids of the opaque one say which way is out (dPdu x dPdv, no mirror here), for
+    // the hider to drop their back-facing micropolygons; the others' backs are visible.
+    for (const GridDesc& d : opaque.grids) EXPECT_EQ(d.outward, 1);
+    for (const GridDesc& d : all.grids) EXPECT_EQ(d.outward, 0);
     auto same = [](const GridDesc& a, const GridDesc& b) {
       return a.u0 == b.u0 && a.u1 == b.u1 && a.v0 == b.v0 && a.v1 == b.v1 && a.nu == b.nu &&
              a.nv == b.nv;
@@ -258,6 +262,14 @@ TEST(Split, OpaqueClosedSphereLosesItsHiddenHalfWhateverTheSides) {
     }
     EXPECT_EQ(dropped + opaque.grids.size(), all.grids.size());
     EXPECT_LT(double(micropolygons(opaque.grids)), 0.65 * double(micropolygons(all.grids)));
+  }
+  // One-sided, the inside shows where the normals are turned inward: only the one-sided proof
+  // applies (with both, the two halves were culled), and no grid is flagged.
+  for (bool reverse : {false, true}) {
+    SphereSplit one = splitBenchSphere(1, reverse), oneOpaque = splitBenchSphere(1, reverse, true);
+    EXPECT_EQ(oneOpaque.grids.size(), one.grids.size()) << reverse;
+    EXPECT_EQ(oneOpaque.stats.backFacing, one.stats.backFacing) << reverse;
+    for (const GridDesc& d : oneOpaque.grids) EXPECT_EQ(d.outward, 0);
   }
   // Nothing is proven hidden when the eye is inside, the sphere is open, or it is displaced.
   EXPECT_EQ(splitBenchSphere(2, false, true, 0.5).stats.backFacing, 0u);

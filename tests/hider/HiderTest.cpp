@@ -979,6 +979,30 @@ TEST_F(GpuTest, HiderSplitsTheFilterWhereItsCostHalves) {
 
 // The pool size hint (Hider::expectGrids) only changes how the pool is allocated: exact,
 // too small (the pool still grows) or too large, the image is the same.
+// A grid flagged TSL_GRID_HIDDEN_BACK (a closed opaque surface's) keeps only the triangles
+// whose outward side faces the camera, even two-sided: outward is dPdu x dPdv's side, the other
+// one with TSL_GRID_OUTWARD_FLIP. The quad of HiderSingleQuadCoversItsPixels has positive
+// raster area: kept whole with the first, dropped whole with the second; the set-up's counts
+// say so (8 micropolygons in both, 8 or none visible).
+TEST_F(GpuTest, HiderDropsTheHiddenBackOfAClosedSurface) {
+  HiderOptions o = baseOptions(32, 32);
+  for (uint32_t flip : {0u, TSL_GRID_OUTWARD_FLIP}) {
+    SCOPED_TRACE(flip);
+    auto g = makeGrid(
+        5, 3,
+        [](float u, float v) {
+          return Vec3{8 + 16 * u, -(4 + 8 * v), 3};
+        },
+        {0.25f, 0.5f, 0.75f}, {1, 1, 1},
+        TSL_GRID_TWO_SIDED | TSL_GRID_OPAQUE | TSL_GRID_HIDDEN_BACK | flip);
+    HiderStats stats;
+    Image im = hideGrids(ctx(), o, {g}, 1, &stats);
+    EXPECT_EQ(stats.micropolygons, 8u);
+    EXPECT_EQ(stats.visibleMicropolygons, flip ? 0u : 8u);
+    EXPECT_NEAR(alphaSum(im), flip ? 0.0 : 16.0 * 8.0, 1e-3);
+  }
+}
+
 TEST_F(GpuTest, HiderPoolSizeHintDoesNotChangeTheImage) {
   HiderOptions o = baseOptions(80, 60);
   auto grids = discGrids(40.0, 30.0, 26.0, 24, 9, 12, 3.0f, {0.4f, 0.5f, 0.6f}, TSL_GRID_TWO_SIDED);
