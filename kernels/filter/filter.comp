@@ -208,6 +208,12 @@ void accumulateRegion(int tx0, int tx1, uint maskX, uint testX, int ty0, int ty1
   }
 }
 
+// Whether output k of the block at (ox0, oy0) lies in the band (blocks at its right and
+// bottom edges reach past it).
+bool outputInBand(uint ox0, uint oy0, uint k) {
+  return ox0 + k % BX < pc.outW && oy0 + k / BX < pc.outRow0 + pc.outRows;
+}
+
 void main() {
   uint blocksX = (pc.outW + BX - 1u) / BX, blocks = blocksX * ((pc.outRows + BY - 1u) / BY);
   // Workgroups in each half: as many as the larger side needs (the host dispatches twice that).
@@ -222,9 +228,6 @@ void main() {
   int col0 = int(ox0 + pc.mx), row0 = int(oy0 + pc.my);
   uint sampleRow1 = pc.sampleRow0 + pc.outRows + 2u * pc.my;
   const uint spp = XS * YS;
-  bool outValid[BN];
-  for (uint k = 0u; k < BN; ++k)
-    outValid[k] = ox0 + k % BX < pc.outW && oy0 + k / BX < pc.outRow0 + pc.outRows;
   // Footprint of the block: region columns [col0 - mx, col0 + 1 + mx], rows likewise, cut to
   // the region and to the band's sample rows (only an output outside the image reaches out).
   int qx0 = col0 - int(pc.mx), qx1 = min(col0 + int(BX) - 1 + int(pc.mx), int(pc.rw) - 1);
@@ -241,14 +244,14 @@ void main() {
   if (candidates == 0u) {
 #if QUANTIZE == 2
     for (uint k = 0u; k < BN; ++k)
-      if (outValid[k]) {
+      if (outputInBand(ox0, oy0, k)) {
         uint o = (oy0 + k / BX) * pc.outW + ox0 + k % BX;
         outBytes[o] = quantizeRgba8(vec4(0.0), o);
       }
 #endif
 #if DEPTH
     for (uint k = 0u; k < BN; ++k)
-      if (outValid[k]) outDepth[(oy0 + k / BX) * pc.outW + ox0 + k % BX] = uintBitsToFloat(0x7F800000u);
+      if (outputInBand(ox0, oy0, k)) outDepth[(oy0 + k / BX) * pc.outW + ox0 + k % BX] = uintBitsToFloat(0x7F800000u);
 #endif
     return;
   }
@@ -274,7 +277,7 @@ void main() {
   // selects: an array indexed by the loop's counter would live in scratch memory.
   [[dont_unroll]] for (uint k = 0u; k < BN; ++k) {
     uint ox = ox0 + k % BX, oy = oy0 + k / BX;
-    if (!(ox < pc.outW && oy < pc.outRow0 + pc.outRows)) continue;
+    if (!outputInBand(ox0, oy0, k)) continue;
     uint o = oy * pc.outW + ox;
     vec4 colour = colours[0];
     [[unroll]] for (uint j = 1u; j < BN; ++j) colour = j == k ? colours[j] : colour;

@@ -269,24 +269,22 @@ class HiderImpl final : public Hider {
       cmd->endPass();
       ctx_.submit(*cmd);
     }
-    uint32_t counters[kStatsBytes / 4];
+    uint32_t counters[kStatsBytes / 4];  // [0] micropolygons (setup.comp), [2] sample hits
     ctx_.download(statsBuf, counters, kStatsBytes);
+    // The slots' kept micropolygons (setup.comp, per slot): visible, and of them the
+    // transparent ones and the smooth-shaded opaque ones.
+    uint64_t visible = 0, transparent = 0, smoothOpaque = 0;
     {
-      // The slots' kept micropolygons (setup.comp): visible, transparent, smooth and opaque.
       std::vector<uint32_t> rows(size_t(numSlots) * 4);
       ctx_.download(slotRows, rows.data(), rows.size() * 4);
-      uint64_t visible = 0, transparent = 0, smooth = 0;
       for (size_t s = 0; s < numSlots; ++s) {
         const uint32_t c = rows[s * 4 + 3];
         visible += c & 0xFF;
         transparent += (c >> 8) & 0xFF;
-        smooth += c >> 16;
+        smoothOpaque += c >> 16;
       }
-      counters[1] = uint32_t(visible);
-      counters[4] = uint32_t(transparent);
-      counters[5] = uint32_t(smooth);
     }
-    const bool anyTransparent = counters[4] != 0;
+    const bool anyTransparent = transparent != 0;
     // The tiles whose samples a band's passes can touch: the occupied ones (every sample the
     // raster or the compositor writes lies in a kept micropolygon's rectangle) and those within
     // the filter's reach of them (a block reads its whole footprint once any of it is
@@ -301,8 +299,7 @@ class HiderImpl final : public Hider {
         touchedBlocksPerTileRow(touched, uint32_t(tilesX), uint32_t(tilesY), uint32_t(image.width));
     // Opaque micropolygons by shading interpolation: the smooth ones need the raster's colour
     // stores and contest passes; colours of "constant" ones are fetched by name.
-    const uint32_t smoothOpaque = counters[5];
-    const uint32_t constantOpaque = counters[1] - counters[4] - counters[5];
+    const uint64_t constantOpaque = visible - transparent - smoothOpaque;
     // Only transparent micropolygons are counted per pixel: without them the offsets stay
     // zero (the scan of zeros) and the scan is skipped.
     std::vector<uint32_t> rowStart(size_t(rh) + 1, 0u);
@@ -319,7 +316,7 @@ class HiderImpl final : public Hider {
       ctx_.download(rowOffsets, rowStart.data(), rowStart.size() * 4);
     }
     stats_.micropolygons += counters[0];
-    stats_.visibleMicropolygons += counters[1];
+    stats_.visibleMicropolygons += visible;
 
     // Only transparent micropolygons have candidate lists.
     const uint64_t allEntries = rowStart[rh];
